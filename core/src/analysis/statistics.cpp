@@ -40,6 +40,13 @@ double quantile_sorted(std::span<const double> sorted, double p) {
 }
 
 ChannelStats compute_stats(std::span<const double> data, const StatsOptions& options) {
+    if (!options.sorted) return compute_stats(data, {}, options);
+    const std::vector<double> sorted = sorted_finite(data);
+    return compute_stats(data, sorted, options);
+}
+
+ChannelStats compute_stats(std::span<const double> data, std::span<const double> sorted,
+                           const StatsOptions& options) {
     ChannelStats s;
     // Pass 1: counts, extremes, compensated mean.
     CompensatedSum sum;
@@ -116,7 +123,6 @@ ChannelStats compute_stats(std::span<const double> data, const StatsOptions& opt
     }
 
     if (options.sorted) {
-        std::vector<double> sorted = sorted_finite(data);
         s.median = quantile_sorted(sorted, 0.5);
         s.q1 = quantile_sorted(sorted, 0.25);
         s.q3 = quantile_sorted(sorted, 0.75);

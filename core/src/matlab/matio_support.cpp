@@ -124,6 +124,47 @@ std::size_t element_count(const matvar_t* v, std::size_t max_elements, const std
     return n;
 }
 
+std::size_t tree_element_count(const matvar_t* v, std::size_t max_elements,
+                               const std::string& where) {
+    // Iterative walk (no recursion depth to exhaust), at most 64 levels, every element of
+    // every struct field and cell counted against one budget.
+    struct Item {
+        const matvar_t* v;
+        int depth;
+    };
+    std::vector<Item> todo{{v, 0}};
+    std::size_t total = 0;
+    while (!todo.empty()) {
+        const Item it = todo.back();
+        todo.pop_back();
+        if (!it.v) continue;
+        if (it.depth > 64) throw MatError(where + ": structs or cells nested deeper than 64");
+        const std::size_t n = element_count(it.v, max_elements, where);
+        if (n > max_elements - total)
+            throw MatError(where + ": its fields declare more elements than this file can hold");
+        total += n;
+        if (!it.v->data) continue;
+        std::size_t children = 0;
+        if (it.v->class_type == MAT_C_STRUCT) {
+            const unsigned nf = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(it.v));
+            if (nf != 0 && n > max_elements / nf)
+                throw MatError(where + ": struct fields too many for this file");
+            children = n * nf;
+        } else if (it.v->class_type == MAT_C_CELL) {
+            children = n;
+        } else {
+            continue;
+        }
+        if (children > max_elements - total)
+            throw MatError(where + ": its fields declare more elements than this file can hold");
+        if (it.v->nbytes < children * sizeof(matvar_t*)) continue;  // matio keeps what it read
+        const auto* kids = static_cast<matvar_t* const*>(it.v->data);
+        for (std::size_t i = 0; i < children; ++i)
+            todo.push_back({kids[i], it.depth + 1});
+    }
+    return total;
+}
+
 bool is_numeric(const matvar_t* v) noexcept {
     if (!v) return false;
     switch (v->class_type) {

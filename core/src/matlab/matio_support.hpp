@@ -41,6 +41,12 @@ Kind prevalidate(const std::filesystem::path& file, std::uintmax_t& size_out);
 // Number of elements, or throws when the dimensions overflow or exceed `max_elements`.
 std::size_t element_count(const matvar_t* v, std::size_t max_elements, const std::string& where);
 
+// Elements of a variable and, for structs and cells, of everything inside it (as far as matio
+// has read the tree: Mat_VarReadInfo reads the fields' headers), against one budget. Called
+// before Mat_VarRead so that a hostile header never makes anyone allocate for it.
+std::size_t tree_element_count(const matvar_t* v, std::size_t max_elements,
+                               const std::string& where);
+
 // A real numeric (or logical) variable as doubles. Throws MatError naming `where`.
 std::vector<double> to_doubles(const matvar_t* v, const std::string& where);
 

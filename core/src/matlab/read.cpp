@@ -249,8 +249,10 @@ ReadResult read_mat_impl(const std::filesystem::path& file, const ReadOptions& o
     auto read_var = [&](const std::string& name) {
         VarPtr info(Mat_VarReadInfo(mat.get(), name.c_str()));
         if (!info) throw MatError(fname + ": variable " + name + " cannot be read: " + log.taken());
-        detail::element_count(info.get(), budget, fname + ": variable " + name);
+        detail::tree_element_count(info.get(), budget, fname + ": variable " + name);
         VarPtr v(Mat_VarRead(mat.get(), name.c_str()));
+        // Again on what was read: the data pass may see fields the header pass did not.
+        if (v) detail::tree_element_count(v.get(), budget, fname + ": variable " + name);
         if (!v) {
             const std::string why = log.taken();
             throw MatError(

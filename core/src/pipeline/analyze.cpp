@@ -7,6 +7,7 @@
 #include <mutex>
 #include <span>
 #include <thread>
+#include <vector>
 
 namespace imuwb::pipeline {
 namespace {
@@ -58,8 +59,13 @@ void analyse_channel(const session::Channel& ch, std::size_t first, std::size_t 
     out.quantity = ch.quantity;
     out.unit = ch.unit;
     const std::span<const double> data(ch.values.data() + first, count);
-    if (opt.statistics) out.stats = analysis::compute_stats(data, opt.stats);
-    if (opt.histogram) out.histogram = analysis::make_histogram(data, opt.hist);
+    if (opt.histogram || (opt.statistics && opt.stats.sorted)) {  // sort once for both
+        const std::vector<double> sorted = analysis::sorted_finite(data);
+        if (opt.statistics) out.stats = analysis::compute_stats(data, sorted, opt.stats);
+        if (opt.histogram) out.histogram = analysis::make_histogram_sorted(sorted, opt.hist);
+    } else if (opt.statistics) {
+        out.stats = analysis::compute_stats(data, opt.stats);
+    }
     if (!opt.allan) return;
     analysis::AllanOptions ao = opt.allan_options;
     ao.tau0 = tau0;

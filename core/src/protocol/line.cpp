@@ -1,5 +1,7 @@
 #include "imuwb/protocol/line.hpp"
 
+#include <cstring>
+
 namespace imuwb::protocol {
 namespace {
 
@@ -41,6 +43,39 @@ const char* to_string(LineStatus s) noexcept {
     return "?";
 }
 
+namespace {
+
+// Eight bytes at a time (SWAR): whether every byte is printable ASCII other than '$' and '*',
+// and the XOR of all bytes. The per-word tests are exact for "some byte matches" (Bit Twiddling
+// Hacks: haszero / hasless / hasmore), which is all that is needed here.
+bool printable_xor(std::string_view body, std::uint8_t& xor_out) noexcept {
+    constexpr std::uint64_t kOnes = ~std::uint64_t{0} / 255;  // 0x0101...
+    constexpr std::uint64_t kHigh = kOnes * 0x80;
+    const auto has_zero = [](std::uint64_t v) { return (v - kOnes) & ~v & kHigh; };
+    std::uint64_t acc = 0, bad = 0;
+    std::size_t i = 0;
+    for (; i + 8 <= body.size(); i += 8) {
+        std::uint64_t w;
+        std::memcpy(&w, body.data() + i, 8);
+        acc ^= w;
+        bad |= (w - kOnes * 0x20) & ~w & kHigh;           // some byte < 0x20
+        bad |= ((w + kOnes * (127 - 0x7E)) | w) & kHigh;  // some byte > 0x7E
+        bad |= has_zero(w ^ (kOnes * '$')) | has_zero(w ^ (kOnes * '*'));
+    }
+    std::uint8_t x = 0;
+    for (int shift = 0; shift < 64; shift += 8)
+        x ^= static_cast<std::uint8_t>(acc >> shift);
+    for (; i < body.size(); ++i) {
+        const char ch = body[i];
+        if (ch < 0x20 || ch > 0x7E || ch == '$' || ch == '*') return false;
+        x ^= static_cast<std::uint8_t>(ch);
+    }
+    xor_out = x;
+    return bad == 0;
+}
+
+}  // namespace
+
 LineCheck check_line(std::string_view line) noexcept {
     LineCheck c;
     while (!line.empty() && (line.back() == '\r' || line.back() == '\n'))
@@ -52,11 +87,8 @@ LineCheck check_line(std::string_view line) noexcept {
     c.body = line.substr(1, star - 1);
     // One pass: the printable check and the XOR (most lines carry an XOR-8 checksum).
     std::uint8_t x = 0;
-    for (char ch : c.body) {
-        if (ch < 0x20 || ch > 0x7E || ch == '$' || ch == '*')
-            return malformed(c, "non-printable or stray byte between '$' and '*'");
-        x ^= static_cast<std::uint8_t>(ch);
-    }
+    if (!printable_xor(c.body, x))
+        return malformed(c, "non-printable or stray byte between '$' and '*'");
     const std::size_t comma = c.body.find(',');
     c.header = c.body.substr(0, comma);
     if (c.header.size() != 5 || c.header[0] != 'V' || c.header[1] != 'N')

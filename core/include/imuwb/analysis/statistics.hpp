@@ -72,6 +72,10 @@ struct StatsOptions {
 // deviations (scaled by the largest deviation so that nothing overflows), with the mean corrected
 // by the mean deviation (the "corrected two-pass" algorithm).
 ChannelStats compute_stats(std::span<const double> data, const StatsOptions& options = {});
+// The same, with the finite values of `data` already sorted (sorted_finite(data)), so that a
+// caller that also wants a histogram sorts once.
+ChannelStats compute_stats(std::span<const double> data, std::span<const double> sorted,
+                           const StatsOptions& options = {});
 
 // Sample quantile (type 7) of already sorted finite data; p in [0, 1]. 0 for empty data.
 double quantile_sorted(std::span<const double> sorted, double p);
@@ -137,6 +141,9 @@ struct Histogram {
 // right edge goes in the last bin. For a single value or constant
 // data c: one bin of width max(|c| * 1e-6, 1e-12) centred on c. Empty data: no bins.
 Histogram make_histogram(std::span<const double> data, const HistogramOptions& options = {});
+// The same from already sorted finite values (sorted_finite(data)).
+Histogram make_histogram_sorted(std::span<const double> sorted,
+                                const HistogramOptions& options = {});
 
 // Freedman-Diaconis bin width 2 IQR / cbrt(n) (exposed for tests and UI hints).
 double freedman_diaconis_width(double iqr, std::size_t n);
