@@ -112,6 +112,27 @@ std::size_t SessionBuilder::column(std::string_view name) {
     return channels_.size() - 1;
 }
 
+void SessionBuilder::append(SessionBuilder&& other) {
+    const std::size_t n0 = time_.size(), n1 = other.time_.size();
+    for (const auto& [name, unit] : other.units_)
+        units_.emplace(name, unit);
+    std::vector<char> filled(channels_.size() + other.channels_.size(), 0);
+    for (auto& oc : other.channels_) {
+        const std::size_t col = column(oc.name);  // a new column starts with n0 NaNs
+        auto& v = channels_[col].values;
+        if (v.empty() && n0 == 0 && v.capacity() < oc.values.size()) {
+            v = std::move(oc.values);
+        } else {
+            v.insert(v.end(), oc.values.begin(), oc.values.end());
+        }
+        filled[col] = 1;
+    }
+    for (std::size_t c = 0; c < channels_.size(); ++c)
+        if (!filled[c]) channels_[c].values.resize(n0 + n1, kNaN);
+    time_.insert(time_.end(), other.time_.begin(), other.time_.end());
+    other = SessionBuilder{};
+}
+
 void SessionBuilder::set(std::size_t col, double v) {
     auto& vals = channels_[col].values;
     // The row was begun by begin_row(): every column has time_.size() entries.

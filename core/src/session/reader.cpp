@@ -1,42 +1,23 @@
 #include "imuwb/session/reader.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "imuwb/session/builder.hpp"
 #include "imuwb/session/decode.hpp"
+#include "record_scan.hpp"
 
 namespace imuwb::session {
 
 namespace {
 
-constexpr std::size_t kBlock = std::size_t{4} << 20;      // read size
-constexpr std::size_t kMaxRecord = std::size_t{1} << 20;  // a longer "line" is garbage
-constexpr std::size_t kMaxListedWarnings = 20;
-
-class Fd {
-  public:
-    explicit Fd(int fd) : fd_(fd) {}
-    ~Fd() {
-        if (fd_ >= 0) ::close(fd_);
-    }
-    Fd(const Fd&) = delete;
-    Fd& operator=(const Fd&) = delete;
-    int get() const { return fd_; }
-
-  private:
-    int fd_;
-};
-
-std::string where(const std::filesystem::path& p, std::uint64_t line) {
-    return p.string() + ":" + std::to_string(line) + ": ";
-}
+constexpr std::size_t kMaxListedWarnings = scan::kMaxListedWarnings;
+using scan::where;
 
 }  // namespace
 
@@ -48,227 +29,60 @@ ReadResult read_session_records(const std::filesystem::path& path, const RecordF
                                 SessionFileInfo& info, LoadReport& report,
                                 const ProgressFn& progress) {
     ReadResult res;
-    auto fail = [&](std::string msg) {
-        res.status = Status::Error;
-        res.message = std::move(msg);
-        return res;
-    };
-    Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-    if (fd.get() < 0) return fail(path.string() + ": cannot open: " + std::strerror(errno));
-    struct stat st {};
-    if (::fstat(fd.get(), &st) != 0)
-        return fail(path.string() + ": cannot stat: " + std::strerror(errno));
-    const double total = st.st_size > 0 ? static_cast<double>(st.st_size) : 1.0;
-#ifdef POSIX_FADV_SEQUENTIAL
-    ::posix_fadvise(fd.get(), 0, 0, POSIX_FADV_SEQUENTIAL);
-#endif
-
     info = SessionFileInfo{};
-    std::vector<char> buf(kBlock);
-    std::size_t have = 0;        // bytes in buf
-    std::uint64_t consumed = 0;  // file offset of buf[0]
-    std::uint64_t line_no = 0;
-    bool eof = false, stopped = false, after_end = false;
-    std::size_t bad_listed = 0;
-    format::Record rec;
-    std::string err;
-
-    auto handle_line = [&](std::string_view line, std::uint64_t offset) -> bool {
-        ++line_no;
-        if (line_no == 1) {
-            if (!line.starts_with("#IMUWB-SESSION ")) {
-                res.status = Status::Error;
-                res.message = where(path, 1) +
-                              "not an IMU Workbench session (expected the first line '" +
-                              std::string(format::kMagic) + "')";
-                return false;
-            }
-            if (line != format::kMagic &&
-                !(line.size() == format::kMagic.size() + 1 && line.back() == '\r' &&
-                  line.starts_with(format::kMagic))) {
-                res.status = Status::Error;
-                res.message = where(path, 1) + "unsupported session format version '" +
-                              std::string(line.substr(15, 20)) + "' (this build reads version 1)";
-                return false;
-            }
-            return true;
-        }
-        if (line_no == 2) {
-            if (!line.starts_with(format::kMetaPrefix)) {
-                res.status = Status::Error;
-                res.message = where(path, 2) + "expected the '#META {json}' metadata line";
-                return false;
-            }
-            try {
-                info.meta = nlohmann::json::parse(line.substr(format::kMetaPrefix.size()));
-            } catch (const std::exception& e) {
-                res.status = Status::Error;
-                res.message = where(path, 2) + "metadata is not valid JSON: " + e.what();
-                return false;
-            }
-            if (!info.meta.is_object()) {
-                res.status = Status::Error;
-                res.message = where(path, 2) + "metadata must be a JSON object";
-                return false;
-            }
-            return true;
-        }
-        if (!line.empty() && line.front() == '#') {
-            if (line.starts_with(format::kEndPrefix)) {
-                try {
-                    info.trailer = nlohmann::json::parse(line.substr(format::kEndPrefix.size()));
-                    info.closed_cleanly = true;
-                    after_end = true;
-                } catch (const std::exception& e) {
-                    report.warnings.push_back(where(path, line_no) +
-                                              "summary trailer is not valid JSON (" + e.what() +
-                                              ")");
-                }
-            } else {
-                report.warnings.push_back(where(path, line_no) + "unknown '#' line ignored");
-            }
-            return true;
-        }
-        if (after_end) {
-            report.warnings.push_back(
-                where(path, line_no) +
-                "records after the #END trailer (file appended to after close?)");
-            after_end = false;
-            info.closed_cleanly = false;
-        }
-        if (!format::parse_record(line, rec, err)) {
-            ++report.lines_bad;
-            if (bad_listed++ < kMaxListedWarnings)
-                report.warnings.push_back(where(path, line_no) + "bad record at byte offset " +
-                                          std::to_string(offset) + ": " + err);
-            return true;
-        }
-        ++info.records;
-        if (!fn(rec, line_no)) {
-            stopped = true;
+    const scan::File file(path);
+    std::uint64_t body = 0;
+    std::string error = file.error();
+    if (error.empty()) scan::read_header(path, file, info.meta, body, error);
+    if (!error.empty()) {
+        res.status = Status::Error;
+        res.message = std::move(error);
+        return res;
+    }
+    const double total = file.size() > 0 ? static_cast<double>(file.size()) : 1.0;
+    bool cancelled = false;
+    const scan::RangeResult r = scan::scan_range(
+        path, file, body, file.size(), true,
+        [&](const format::Record& rec, std::uint64_t local) { return fn(rec, 2 + local); },
+        [&](std::uint64_t done) {
+            if (report_progress(progress, static_cast<double>(body + done) / total)) return true;
+            cancelled = true;
             return false;
-        }
-        return true;
-    };
-
-    while (!eof || have > 0) {
-        if (!eof && have < buf.size()) {
-            const ssize_t n = ::read(fd.get(), buf.data() + have, buf.size() - have);
-            if (n < 0) {
-                if (errno == EINTR) continue;
-                return fail(path.string() + ": read error at byte offset " +
-                            std::to_string(consumed + have) + ": " + std::strerror(errno));
-            }
-            if (n == 0) eof = true;
-            have += static_cast<std::size_t>(n);
-        }
-        std::size_t pos = 0;
-        while (pos < have) {
-            const char* start = buf.data() + pos;
-            const void* nl = std::memchr(start, '\n', have - pos);
-            if (!nl) break;
-            const std::size_t len = static_cast<std::size_t>(static_cast<const char*>(nl) - start);
-            if (!handle_line(std::string_view(start, len), consumed + pos)) {
-                if (res.status == Status::Error || stopped) return res;
-            }
-            pos += len + 1;
-        }
-        // Keep the unfinished line.
-        if (pos == 0 && have == buf.size()) {
-            if (buf.size() >= kMaxRecord) {
-                // A "line" longer than any record: skip to the next newline.
-                ++report.lines_bad;
-                report.warnings.push_back(where(path, line_no + 1) + "record longer than " +
-                                          std::to_string(kMaxRecord) + " bytes at byte offset " +
-                                          std::to_string(consumed) + " skipped");
-                consumed += have;
-                have = 0;
-                // Drop bytes until a newline.
-                for (;;) {
-                    const ssize_t n = ::read(fd.get(), buf.data(), buf.size());
-                    if (n <= 0) {
-                        eof = true;
-                        break;
-                    }
-                    const void* nl = std::memchr(buf.data(), '\n', static_cast<std::size_t>(n));
-                    if (nl) {
-                        const std::size_t skip =
-                            static_cast<std::size_t>(static_cast<const char*>(nl) - buf.data()) + 1;
-                        have = static_cast<std::size_t>(n) - skip;
-                        std::memmove(buf.data(), buf.data() + skip, have);
-                        consumed += skip;
-                        ++line_no;
-                        break;
-                    }
-                    consumed += static_cast<std::size_t>(n);
-                }
-                continue;
-            }
-            buf.resize(buf.size() * 2);
-            continue;
-        }
-        if (pos > 0) {
-            std::memmove(buf.data(), buf.data() + pos, have - pos);
-            have -= pos;
-            consumed += pos;
-        }
-        if (eof && have > 0) {
-            // The last record has no newline: a write cut short by a crash.
-            info.closed_cleanly = false;
-            after_end = false;
-            report.warnings.push_back(where(path, line_no + 1) + "truncated last record (" +
-                                      std::to_string(have) + " bytes at byte offset " +
-                                      std::to_string(consumed) + ", no newline) dropped");
-            if (line_no < 2)
-                return fail(where(path, line_no + 1) + "file ends inside the session header");
-            have = 0;
-        }
-        if (!report_progress(progress, static_cast<double>(consumed) / total)) {
-            res.status = Status::Cancelled;
-            res.message = "cancelled";
-            return res;
-        }
+        });
+    if (!r.error.empty()) {
+        res.status = Status::Error;
+        res.message = r.error;
+        return res;
     }
-    if (line_no < 2) {
-        return fail(
-            path.string() + ": " +
-            (line_no == 0
-                 ? "empty file (expected '" + std::string(format::kMagic) + "')"
-                 : std::string("file ends after the first line (expected '#META {json}')")));
+    if (cancelled) {
+        res.status = Status::Cancelled;
+        res.message = "cancelled";
+        return res;
     }
-    if (!info.closed_cleanly) {
-        report.closed_cleanly = false;
-        report.warnings.push_back(
-            path.string() +
-            ": the recording was not closed cleanly (no #END trailer: crash, kill or "
-            "power loss); everything up to the last flush was loaded");
-    }
+    scan::ReplayState st;
+    scan::replay(path, r, st, info, report);
+    if (!r.stopped) scan::finish(path, st, info, report);
     return res;
 }
 
-LoadResult load_session(const std::filesystem::path& path, const ProgressFn& progress) {
-    LoadReport report;
-    report.loader = "imuwb-session";
-    report.clock = "host-monotonic";
+namespace {
+
+// One range of the file decoded on its own (in any thread); merged in file order.
+struct Chunk {
+    scan::RangeResult scan;
     SessionBuilder builder;
-    SessionFileInfo info;
     protocol::Sample sample;
     std::string why;
-    std::size_t bad_listed = 0;
+    std::uint64_t lines_total = 0, lines_good = 0, lines_bad = 0;
     std::uint64_t markers = 0, binary_undecoded = 0, other = 0;
-    nlohmann::json marker_list = nlohmann::json::array();
+    std::vector<std::pair<std::uint64_t, std::string>> bad;  // local line, reason (first few)
+    std::vector<nlohmann::json> marker_list;                 // "line" local until merged
 
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    if (!ec)
-        builder.reserve(static_cast<std::size_t>(size / 128 + 16));  // ~140 bytes per YMR record
-
-    auto fn = [&](const format::Record& rec, std::uint64_t line_no) {
+    bool on_record(const format::Record& rec, std::uint64_t local) {
         if (rec.kind == format::RecordKind::Marker) {
             ++markers;
             if (marker_list.size() < 1000) {
-                nlohmann::json m = {
-                    {"time_ns", rec.time_ns}, {"type", rec.data}, {"line", line_no}};
+                nlohmann::json m = {{"time_ns", rec.time_ns}, {"type", rec.data}, {"line", local}};
                 if (!rec.marker_json.empty()) {
                     auto j = nlohmann::json::parse(rec.marker_json, nullptr, false);
                     if (!j.is_discarded()) m["data"] = std::move(j);
@@ -277,10 +91,10 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
             }
             return true;
         }
-        ++report.lines_total;
+        ++lines_total;
         switch (decode_frame(rec.data, sample, why)) {
             case FrameKind::Sample:
-                ++report.lines_good;
+                ++lines_good;
                 builder.add(static_cast<double>(rec.time_ns) * 1e-9, sample);
                 break;
             case FrameKind::Other:
@@ -290,16 +104,126 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
                 ++binary_undecoded;
                 break;
             case FrameKind::Bad:
-                ++report.lines_bad;
-                if (bad_listed++ < kMaxListedWarnings)
-                    report.warnings.push_back(where(path, line_no) + why);
+                ++lines_bad;
+                if (bad.size() < kMaxListedWarnings) bad.emplace_back(local, why);
                 break;
         }
         return true;
+    }
+};
+
+// Parts of about 8 MiB (~60k lines): a 2 GB day of recording is ~300 parts shared by the cores,
+// and at most a part or two per thread is held besides the merged columns, so memory stays near
+// the decoded samples.
+constexpr std::uint64_t kPartBytes = std::uint64_t{8} << 20;
+
+}  // namespace
+
+LoadResult load_session(const std::filesystem::path& path, const ProgressFn& progress) {
+    LoadReport report;
+    report.loader = "imuwb-session";
+    report.clock = "host-monotonic";
+    SessionFileInfo info;
+    const scan::File file(path);
+    std::uint64_t body = 0;
+    std::string error = file.error();
+    if (error.empty()) scan::read_header(path, file, info.meta, body, error);
+    if (!error.empty()) return load_error(error);
+
+    const std::vector<std::uint64_t> points = scan::split_points(file, body, kPartBytes);
+    const std::size_t parts = points.size();
+    auto part_end = [&](std::size_t i) { return i + 1 < parts ? points[i + 1] : file.size(); };
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t threads = std::min<std::size_t>({2, hw, parts});
+
+    SessionBuilder merged;
+    merged.reserve(static_cast<std::size_t>(file.size() / 128 + 16));  // ~140 bytes per YMR
+    scan::ReplayState st;
+    std::uint64_t lines_total = 0, lines_good = 0, lines_bad = 0, markers = 0;
+    std::uint64_t binary_undecoded = 0, other = 0;
+    std::size_t bad_listed = 0;
+    nlohmann::json marker_list = nlohmann::json::array();
+    std::string read_error;
+
+    std::mutex mutex;  // guards everything below it and the merge state above
+    std::vector<std::unique_ptr<Chunk>> done(parts);
+    std::size_t next_merge = 0;
+    std::atomic<std::size_t> next_part{0};
+    std::atomic<std::uint64_t> bytes_done{0};
+    std::atomic<bool> cancelled{false};
+    const double total = file.size() > 0 ? static_cast<double>(file.size()) : 1.0;
+
+    auto merge = [&](Chunk& c) {  // in file order, under the mutex
+        const std::uint64_t base = st.line_base;
+        scan::replay(path, c.scan, st, info, report);
+        if (!c.scan.error.empty() && read_error.empty()) read_error = c.scan.error;
+        lines_total += c.lines_total;
+        lines_good += c.lines_good;
+        lines_bad += c.lines_bad;
+        markers += c.markers;
+        binary_undecoded += c.binary_undecoded;
+        other += c.other;
+        for (auto& [line, why] : c.bad)
+            if (bad_listed++ < kMaxListedWarnings)
+                report.warnings.push_back(where(path, base + line) + why);
+        bad_listed += static_cast<std::size_t>(c.lines_bad - c.bad.size());
+        for (auto& m : c.marker_list) {
+            if (marker_list.size() >= 1000) break;
+            m["line"] = base + m["line"].get<std::uint64_t>();
+            marker_list.push_back(std::move(m));
+        }
+        merged.append(std::move(c.builder));
     };
-    const ReadResult rr = read_session_records(path, fn, info, report, progress);
-    if (rr.status == Status::Error) return load_error(rr.message);
-    if (rr.status == Status::Cancelled) return load_cancelled();
+    // The calling thread is one of the workers and the only one that reports progress.
+    auto work = [&](bool reports) {
+        for (;;) {
+            const std::size_t i = next_part.fetch_add(1);
+            if (i >= parts || cancelled.load()) return;
+            auto c = std::make_unique<Chunk>();
+            c->builder.reserve(static_cast<std::size_t>((part_end(i) - points[i]) / 128 + 16));
+            std::uint64_t seen = 0;
+            c->scan = scan::scan_range(
+                path, file, points[i], part_end(i), i + 1 == parts,
+                [&c](const format::Record& rec, std::uint64_t local) {
+                    return c->on_record(rec, local);
+                },
+                [&](std::uint64_t part_done) {
+                    const std::uint64_t all =
+                        bytes_done.fetch_add(part_done - seen) + (part_done - seen);
+                    seen = part_done;
+                    if (reports &&
+                        !report_progress(progress, static_cast<double>(body + all) / total))
+                        cancelled = true;
+                    return !cancelled.load();
+                });
+            bytes_done.fetch_add(part_end(i) - points[i] - seen);
+            std::lock_guard lock(mutex);
+            done[i] = std::move(c);
+            while (next_merge < parts && done[next_merge]) {
+                merge(*done[next_merge]);
+                done[next_merge].reset();
+                ++next_merge;
+            }
+        }
+    };
+    {
+        std::vector<std::thread> helpers;
+        try {
+            for (std::size_t t = 1; t < threads; ++t)
+                helpers.emplace_back(work, false);
+        } catch (const std::system_error&) {
+            // No thread to be had: the calling thread does it all.
+        }
+        work(true);
+        for (auto& h : helpers)
+            h.join();
+    }
+    if (cancelled) return load_cancelled();
+    if (!read_error.empty()) return load_error(read_error);
+    scan::finish(path, st, info, report);
+    report.lines_total = lines_total;
+    report.lines_good = lines_good;
+    report.lines_bad += lines_bad;
     if (bad_listed > kMaxListedWarnings)
         report.warnings.push_back(std::to_string(bad_listed - kMaxListedWarnings) +
                                   " more bad line(s) not listed");
@@ -319,7 +243,7 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
                                       ": the #END trailer has fields of the wrong type");
         }
     LoadResult out;
-    out.session = builder.finish(std::move(report));
+    out.session = merged.finish(std::move(report));
     Session& s = out.session;
     s.source_path = path.string();
     s.metadata = info.meta;

@@ -53,6 +53,11 @@ class SessionBuilder {
 
     std::size_t size() const noexcept { return time_.size(); }
 
+    // Appends the rows of `other` after these (channels matched by name; a channel one side
+    // lacks is NaN on that side's rows). `other` is empty afterwards. For loaders that decode
+    // parts of a file in parallel and put them back together in file order.
+    void append(SessionBuilder&& other);
+
     // Fixes the nominal rate instead of measuring it (e.g. an assumed 40 Hz).
     void set_nominal_rate(double hz) noexcept { given_rate_hz_ = hz; }
 
