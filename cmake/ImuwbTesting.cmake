@@ -23,6 +23,9 @@ function(imuwb_add_test)
   if(T_QT)
     target_compile_definitions(${T_NAME} PRIVATE IMUWB_QT_TEST=1)
   endif()
+  if(T_LABEL STREQUAL "threads")  # the ThreadSanitizer run builds and runs exactly these
+    set_property(GLOBAL APPEND PROPERTY IMUWB_THREADED_TESTS ${T_NAME})
+  endif()
   gtest_discover_tests(${T_NAME}
     DISCOVERY_TIMEOUT 60
     DISCOVERY_MODE PRE_TEST

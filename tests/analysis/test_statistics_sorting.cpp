@@ -1,5 +1,5 @@
-// sorted_finite (a radix sort above 256 values) against std::sort, and the sort-once entry
-// points (compute_stats with a presorted span, make_histogram_sorted) against the plain ones.
+// sorted_finite against a plain filter + std::sort, and the sort-once entry points (compute_stats
+// with a presorted span, make_histogram_sorted) against the plain ones.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -30,7 +30,7 @@ void expect_same_values(const std::vector<double>& got, const std::vector<double
 
 }  // namespace
 
-TEST(SortedFinite, RadixPathMatchesStdSortOnMixedSignsAndMagnitudes) {
+TEST(SortedFinite, DropsNonFiniteAndSortsMixedSignsAndMagnitudes) {
     std::mt19937_64 rng(7);
     std::normal_distribution<double> g(0.0, 1.0);
     std::vector<double> v;
@@ -54,7 +54,7 @@ TEST(SortedFinite, QuantizedSensorValuesWithManyDuplicates) {
     expect_same_values(a::sorted_finite(v), reference_sorted(v));
 }
 
-TEST(SortedFinite, SmallInputsUseTheComparisonSort) {
+TEST(SortedFinite, SmallInputs) {
     const std::vector<double> v = {3.0, -1.0, std::nan(""), 2.0, -7.5};
     expect_same_values(a::sorted_finite(v), reference_sorted(v));
 }

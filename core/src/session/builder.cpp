@@ -1,12 +1,12 @@
 #include "imuwb/session/builder.hpp"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <sstream>
+
+#include "imuwb/common/huge_pages.hpp"
 
 namespace imuwb::session {
 
@@ -53,23 +53,6 @@ std::string default_unit(std::string_view name, Quantity q) {
     return "";
 }
 
-// Asks for transparent huge pages on the 2 MiB-aligned interior of a large column buffer. On
-// this project's VMs first-touch 4 KiB page faults cost as much as decoding the line that fills
-// them (the same measurement as analysis' BigBuffer); advisory, so failures are ignored.
-void advise_huge_pages(const double* p, std::size_t count) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-    const std::size_t bytes = count * sizeof(double);
-    if (!p || bytes < 2 * kHuge) return;
-    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-    (void)p;
-    (void)count;
-#endif
-}
-
 void list_indices(std::ostringstream& os, const std::vector<std::size_t>& idx,
                   std::uint64_t total) {
     for (std::size_t i = 0; i < idx.size(); ++i)
@@ -88,10 +71,10 @@ Quantity quantity_of(std::string_view channel_name) noexcept {
 void SessionBuilder::reserve(std::size_t samples) {
     reserve_ = samples;
     time_.reserve(samples);
-    advise_huge_pages(time_.data(), time_.capacity());
+    advise_huge_pages(time_.data(), time_.capacity() * sizeof(double));
     for (auto& c : channels_) {
         c.values.reserve(samples);
-        advise_huge_pages(c.values.data(), c.values.capacity());
+        advise_huge_pages(c.values.data(), c.values.capacity() * sizeof(double));
     }
 }
 
@@ -104,7 +87,7 @@ std::size_t SessionBuilder::column(std::string_view name) {
     auto u = units_.find(c.name);
     c.unit = u != units_.end() ? u->second : default_unit(name, c.quantity);
     c.values.reserve(std::max(reserve_, time_.capacity()));
-    advise_huge_pages(c.values.data(), c.values.capacity());
+    advise_huge_pages(c.values.data(), c.values.capacity() * sizeof(double));
     // Earlier rows lack this channel; the current row (already begun) too until set().
     c.values.assign(time_.size(), kNaN);
     channels_.push_back(std::move(c));
