@@ -71,127 +71,182 @@ struct Decoded {
     Eigen::Vector3d lin_b = Eigen::Vector3d::Zero(), lin_n = Eigen::Vector3d::Zero();
 };
 
-void decode_field(int g, int bit, const std::uint8_t* p, Sample& s, Decoded& d) {
-    const std::uint16_t f = static_cast<std::uint16_t>(1u << bit);
-    auto set_ypr = [&](const std::uint8_t* q) {
-        s.ypr_rad = rd_vec3(q) * kDegToRad;
-        s.fields |= field::Ypr;
-    };
-    auto set_quat = [&](const std::uint8_t* q) {
-        s.quat = Eigen::Quaterniond(rd_f32(q + 12), rd_f32(q), rd_f32(q + 4), rd_f32(q + 8));
-        s.fields |= field::Quaternion;
-    };
-    auto set_time = [&](const std::uint8_t* q) {
-        s.time_startup_ns = rd_u64(q);
-        s.fields |= field::TimeStartup;
-    };
+// What a (group, field) pair carries. Several groups carry the same content (Common and IMU
+// both have Accel, Common and Time both TimeStartup, ...): decode and encode are written once
+// per content, not once per group.
+enum class Content {
+    None,
+    TimeStartup,    // u64 ns
+    Ypr,            // 3 x f32 deg
+    Quat,           // 4 x f32, x y z w
+    Gyro,           // 3 x f32 rad/s (compensated)
+    Accel,          // 3 x f32 m/s^2 (compensated)
+    Mag,            // 3 x f32 Gauss (compensated)
+    ImuUncomp,      // Common.Imu: uncompensated accel, then gyro
+    MagPres,        // Common.MagPres: mag (Gauss), temperature (degC), pressure (kPa)
+    DeltaThetaVel,  // Common.DeltaTheta: dt, delta theta (deg), delta velocity
+    UncompMag,
+    UncompAccel,
+    UncompGyro,
+    Temp,
+    Pres,
+    DeltaTheta,  // IMU.DeltaTheta: dt, delta theta (deg)
+    DeltaVel,
+    LinBody,
+    LinNed,
+};
+
+Content content_of(int g, int bit) noexcept {
+    const auto f = static_cast<std::uint16_t>(1u << bit);
     if (g == kGroupCommon) {
         switch (f) {
             case common_field::TimeStartup:
-                set_time(p);
-                break;
+                return Content::TimeStartup;
             case common_field::YawPitchRoll:
-                set_ypr(p);
-                break;
+                return Content::Ypr;
             case common_field::Quaternion:
-                set_quat(p);
-                break;
+                return Content::Quat;
             case common_field::AngularRate:
-                s.gyro = rd_vec3(p);
-                d.have |= field::Gyro;
-                break;
+                return Content::Gyro;
             case common_field::Accel:
-                s.accel = rd_vec3(p);
-                d.have |= field::Accel;
-                break;
+                return Content::Accel;
             case common_field::Imu:
-                d.u_accel = rd_vec3(p);
-                d.u_gyro = rd_vec3(p + 12);
-                d.uncomp_accel = d.uncomp_gyro = true;
-                break;
+                return Content::ImuUncomp;
             case common_field::MagPres:
-                s.mag_T = rd_vec3(p) * kGaussToTesla;
-                s.temperature_C = rd_f32(p + 12);
-                s.pressure_Pa = rd_f32(p + 16) * kKpaToPa;
-                d.have |= field::Mag;
-                s.fields |= field::Temperature | field::Pressure;
-                break;
+                return Content::MagPres;
             case common_field::DeltaTheta:
-                s.dt = rd_f32(p);
-                s.delta_theta = rd_vec3(p + 4) * kDegToRad;
-                s.delta_vel = rd_vec3(p + 16);
-                s.fields |= field::DeltaTheta | field::DeltaVelocity;
-                break;
+                return Content::DeltaThetaVel;
             default:
-                break;
+                return Content::None;
         }
-    } else if (g == kGroupTime) {
-        if (f == time_field::TimeStartup) set_time(p);
-    } else if (g == kGroupImu) {
+    }
+    if (g == kGroupTime) return f == time_field::TimeStartup ? Content::TimeStartup : Content::None;
+    if (g == kGroupImu) {
         switch (f) {
             case imu_field::UncompMag:
-                d.u_mag = rd_vec3(p) * kGaussToTesla;
-                d.uncomp_mag = true;
-                break;
+                return Content::UncompMag;
             case imu_field::UncompAccel:
-                d.u_accel = rd_vec3(p);
-                d.uncomp_accel = true;
-                break;
+                return Content::UncompAccel;
             case imu_field::UncompGyro:
-                d.u_gyro = rd_vec3(p);
-                d.uncomp_gyro = true;
-                break;
+                return Content::UncompGyro;
             case imu_field::Temp:
-                s.temperature_C = rd_f32(p);
-                s.fields |= field::Temperature;
-                break;
+                return Content::Temp;
             case imu_field::Pres:
-                s.pressure_Pa = rd_f32(p) * kKpaToPa;
-                s.fields |= field::Pressure;
-                break;
+                return Content::Pres;
             case imu_field::DeltaTheta:
-                s.dt = rd_f32(p);
-                s.delta_theta = rd_vec3(p + 4) * kDegToRad;
-                s.fields |= field::DeltaTheta;
-                break;
+                return Content::DeltaTheta;
             case imu_field::DeltaVel:
-                s.delta_vel = rd_vec3(p);
-                s.fields |= field::DeltaVelocity;
-                break;
+                return Content::DeltaVel;
             case imu_field::Mag:
-                s.mag_T = rd_vec3(p) * kGaussToTesla;
-                d.have |= field::Mag;
-                break;
+                return Content::Mag;
             case imu_field::Accel:
-                s.accel = rd_vec3(p);
-                d.have |= field::Accel;
-                break;
+                return Content::Accel;
             case imu_field::AngularRate:
-                s.gyro = rd_vec3(p);
-                d.have |= field::Gyro;
-                break;
+                return Content::Gyro;
             default:
-                break;
+                return Content::None;
         }
-    } else if (g == kGroupAttitude) {
+    }
+    if (g == kGroupAttitude) {
         switch (f) {
             case attitude_field::YawPitchRoll:
-                set_ypr(p);
-                break;
+                return Content::Ypr;
             case attitude_field::Quaternion:
-                set_quat(p);
-                break;
+                return Content::Quat;
             case attitude_field::LinearAccelBody:
-                d.lin_b = rd_vec3(p);
-                d.lin_body = true;
-                break;
+                return Content::LinBody;
             case attitude_field::LinearAccelNed:
-                d.lin_n = rd_vec3(p);
-                d.lin_ned = true;
-                break;
+                return Content::LinNed;
             default:
-                break;
+                return Content::None;
         }
+    }
+    return Content::None;
+}
+
+void decode_field(int g, int bit, const std::uint8_t* p, Sample& s, Decoded& d) {
+    switch (content_of(g, bit)) {
+        case Content::None:
+            break;
+        case Content::TimeStartup:
+            s.time_startup_ns = rd_u64(p);
+            s.fields |= field::TimeStartup;
+            break;
+        case Content::Ypr:
+            s.ypr_rad = rd_vec3(p) * kDegToRad;
+            s.fields |= field::Ypr;
+            break;
+        case Content::Quat:
+            s.quat = Eigen::Quaterniond(rd_f32(p + 12), rd_f32(p), rd_f32(p + 4), rd_f32(p + 8));
+            s.fields |= field::Quaternion;
+            break;
+        case Content::Gyro:
+            s.gyro = rd_vec3(p);
+            d.have |= field::Gyro;
+            break;
+        case Content::Accel:
+            s.accel = rd_vec3(p);
+            d.have |= field::Accel;
+            break;
+        case Content::Mag:
+            s.mag_T = rd_vec3(p) * kGaussToTesla;
+            d.have |= field::Mag;
+            break;
+        case Content::ImuUncomp:
+            d.u_accel = rd_vec3(p);
+            d.u_gyro = rd_vec3(p + 12);
+            d.uncomp_accel = d.uncomp_gyro = true;
+            break;
+        case Content::MagPres:
+            s.mag_T = rd_vec3(p) * kGaussToTesla;
+            s.temperature_C = rd_f32(p + 12);
+            s.pressure_Pa = rd_f32(p + 16) * kKpaToPa;
+            d.have |= field::Mag;
+            s.fields |= field::Temperature | field::Pressure;
+            break;
+        case Content::DeltaThetaVel:
+            s.dt = rd_f32(p);
+            s.delta_theta = rd_vec3(p + 4) * kDegToRad;
+            s.delta_vel = rd_vec3(p + 16);
+            s.fields |= field::DeltaTheta | field::DeltaVelocity;
+            break;
+        case Content::UncompMag:
+            d.u_mag = rd_vec3(p) * kGaussToTesla;
+            d.uncomp_mag = true;
+            break;
+        case Content::UncompAccel:
+            d.u_accel = rd_vec3(p);
+            d.uncomp_accel = true;
+            break;
+        case Content::UncompGyro:
+            d.u_gyro = rd_vec3(p);
+            d.uncomp_gyro = true;
+            break;
+        case Content::Temp:
+            s.temperature_C = rd_f32(p);
+            s.fields |= field::Temperature;
+            break;
+        case Content::Pres:
+            s.pressure_Pa = rd_f32(p) * kKpaToPa;
+            s.fields |= field::Pressure;
+            break;
+        case Content::DeltaTheta:
+            s.dt = rd_f32(p);
+            s.delta_theta = rd_vec3(p + 4) * kDegToRad;
+            s.fields |= field::DeltaTheta;
+            break;
+        case Content::DeltaVel:
+            s.delta_vel = rd_vec3(p);
+            s.fields |= field::DeltaVelocity;
+            break;
+        case Content::LinBody:
+            d.lin_b = rd_vec3(p);
+            d.lin_body = true;
+            break;
+        case Content::LinNed:
+            d.lin_n = rd_vec3(p);
+            d.lin_ned = true;
+            break;
     }
 }
 
@@ -230,95 +285,64 @@ void resolve(const Decoded& d, Sample& s) {
 }
 
 void encode_field(int g, int bit, std::uint8_t* p, const Sample& s) {
-    const std::uint16_t f = static_cast<std::uint16_t>(1u << bit);
-    auto ypr = [&](std::uint8_t* q) { wr_vec3(q, s.ypr_rad * kRadToDeg); };
-    auto quat = [&](std::uint8_t* q) {
-        wr_f32(q, s.quat.x());
-        wr_f32(q + 4, s.quat.y());
-        wr_f32(q + 8, s.quat.z());
-        wr_f32(q + 12, s.quat.w());
-    };
-    if (g == kGroupCommon) {
-        switch (f) {
-            case common_field::TimeStartup:
-                wr_u64(p, s.time_startup_ns);
-                break;
-            case common_field::YawPitchRoll:
-                ypr(p);
-                break;
-            case common_field::Quaternion:
-                quat(p);
-                break;
-            case common_field::AngularRate:
-                wr_vec3(p, s.gyro);
-                break;
-            case common_field::Accel:
-                wr_vec3(p, s.accel);
-                break;
-            case common_field::Imu:
-                wr_vec3(p, s.accel);
-                wr_vec3(p + 12, s.gyro);
-                break;
-            case common_field::MagPres:
-                wr_vec3(p, s.mag_T / kGaussToTesla);
-                wr_f32(p + 12, s.temperature_C);
-                wr_f32(p + 16, s.pressure_Pa / kKpaToPa);
-                break;
-            case common_field::DeltaTheta:
-                wr_f32(p, s.dt);
-                wr_vec3(p + 4, s.delta_theta * kRadToDeg);
-                wr_vec3(p + 16, s.delta_vel);
-                break;
-            default:
-                break;
-        }
-    } else if (g == kGroupTime) {
-        if (f == time_field::TimeStartup) wr_u64(p, s.time_startup_ns);
-    } else if (g == kGroupImu) {
-        switch (f) {
-            case imu_field::UncompMag:
-            case imu_field::Mag:
-                wr_vec3(p, s.mag_T / kGaussToTesla);
-                break;
-            case imu_field::UncompAccel:
-            case imu_field::Accel:
-                wr_vec3(p, s.accel);
-                break;
-            case imu_field::UncompGyro:
-            case imu_field::AngularRate:
-                wr_vec3(p, s.gyro);
-                break;
-            case imu_field::Temp:
-                wr_f32(p, s.temperature_C);
-                break;
-            case imu_field::Pres:
-                wr_f32(p, s.pressure_Pa / kKpaToPa);
-                break;
-            case imu_field::DeltaTheta:
-                wr_f32(p, s.dt);
-                wr_vec3(p + 4, s.delta_theta * kRadToDeg);
-                break;
-            case imu_field::DeltaVel:
-                wr_vec3(p, s.delta_vel);
-                break;
-            default:
-                break;
-        }
-    } else if (g == kGroupAttitude) {
-        switch (f) {
-            case attitude_field::YawPitchRoll:
-                ypr(p);
-                break;
-            case attitude_field::Quaternion:
-                quat(p);
-                break;
-            case attitude_field::LinearAccelBody:
-            case attitude_field::LinearAccelNed:
-                wr_vec3(p, s.lin_accel);
-                break;
-            default:
-                break;
-        }
+    switch (content_of(g, bit)) {
+        case Content::None:
+            break;
+        case Content::TimeStartup:
+            wr_u64(p, s.time_startup_ns);
+            break;
+        case Content::Ypr:
+            wr_vec3(p, s.ypr_rad * kRadToDeg);
+            break;
+        case Content::Quat:
+            wr_f32(p, s.quat.x());
+            wr_f32(p + 4, s.quat.y());
+            wr_f32(p + 8, s.quat.z());
+            wr_f32(p + 12, s.quat.w());
+            break;
+        case Content::Gyro:
+        case Content::UncompGyro:
+            wr_vec3(p, s.gyro);
+            break;
+        case Content::Accel:
+        case Content::UncompAccel:
+            wr_vec3(p, s.accel);
+            break;
+        case Content::Mag:
+        case Content::UncompMag:
+            wr_vec3(p, s.mag_T / kGaussToTesla);
+            break;
+        case Content::ImuUncomp:
+            wr_vec3(p, s.accel);
+            wr_vec3(p + 12, s.gyro);
+            break;
+        case Content::MagPres:
+            wr_vec3(p, s.mag_T / kGaussToTesla);
+            wr_f32(p + 12, s.temperature_C);
+            wr_f32(p + 16, s.pressure_Pa / kKpaToPa);
+            break;
+        case Content::DeltaThetaVel:
+            wr_f32(p, s.dt);
+            wr_vec3(p + 4, s.delta_theta * kRadToDeg);
+            wr_vec3(p + 16, s.delta_vel);
+            break;
+        case Content::Temp:
+            wr_f32(p, s.temperature_C);
+            break;
+        case Content::Pres:
+            wr_f32(p, s.pressure_Pa / kKpaToPa);
+            break;
+        case Content::DeltaTheta:
+            wr_f32(p, s.dt);
+            wr_vec3(p + 4, s.delta_theta * kRadToDeg);
+            break;
+        case Content::DeltaVel:
+            wr_vec3(p, s.delta_vel);
+            break;
+        case Content::LinBody:
+        case Content::LinNed:
+            wr_vec3(p, s.lin_accel);
+            break;
     }
 }
 
