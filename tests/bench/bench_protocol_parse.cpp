@@ -11,6 +11,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "ymr_traffic.hpp"
+
 #include "imuwb/protocol/ascii.hpp"
 #include "imuwb/protocol/binary.hpp"
 #include "imuwb/protocol/checksum.hpp"
@@ -22,23 +24,7 @@ namespace {
 
 // About 4 MiB of checksummed $VNYMR lines in the current firmware's widths, CR LF.
 const std::string& ymr_buffer() {
-    static const std::string buf = [] {
-        std::mt19937 rng(11);
-        std::uniform_real_distribution<double> u(-1.0, 1.0);
-        std::string s;
-        char body[256];
-        while (s.size() < (4u << 20)) {
-            std::snprintf(body, sizeof body,
-                          "VNYMR,%+08.3f,%+08.3f,%+08.3f,%+08.4f,%+08.4f,%+08.4f,%+07.3f,%+07.3f,"
-                          "%+07.3f,%+010.6f,%+010.6f,%+010.6f",
-                          180 * u(rng), 90 * u(rng), 180 * u(rng), 0.5 * u(rng), 0.5 * u(rng),
-                          0.5 * u(rng), u(rng), u(rng), -9.8 + u(rng), 0.01 * u(rng), 0.01 * u(rng),
-                          0.01 * u(rng));
-            s += p::frame_ascii(body, p::ChecksumMode::Xor8);
-            s += "\r\n";
-        }
-        return s;
-    }();
+    static const std::string buf = imuwb::bench::make_ymr_traffic(11);
     return buf;
 }
 
