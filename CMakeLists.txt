@@ -22,7 +22,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
+# Install directories (CMAKE_INSTALL_DATADIR, ...) for every folder's install rules.
+include(GNUInstallDirs)
 add_subdirectory(core)
+add_subdirectory(ui/render)  # QtGui-only drawing (report, plot export); the CLI's report uses it
 if(IMUWB_BUILD_GUI)
   add_subdirectory(ui)
 endif()
@@ -38,3 +41,6 @@ endif()
 include(GNUInstallDirs)
 install(DIRECTORY resources/datasheets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/imu-workbench/datasheets
         FILES_MATCHING PATTERN "*.json")
+
+# Desktop integration, man pages and the Debian package (cpack -G DEB): packaging/README.md.
+include(packaging/cpack.cmake)

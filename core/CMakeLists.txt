@@ -53,7 +53,31 @@ imuwb_core_library(io DEPS imuwb_session imuwb_bag1 imuwb_bag2 imuwb_matlab)
 # Statistics + Allan + noise parameters + datasheet comparison of a whole session (CLI, GUI, report).
 imuwb_core_library(pipeline DEPS imuwb_session imuwb_analysis imuwb_noise Threads::Threads)
 
+# The virtual VN-100 (device model, noise model, pseudo-terminal runner). Plain C++ + POSIX.
+imuwb_core_library(sim DEPS imuwb_protocol imuwb_session imuwb_noise Threads::Threads util)
+# Calibration outputs (Kalibr imu.yaml, OpenVINS/VINS-Fusion YAML, plain JSON) from an analysis.
+imuwb_core_library(calib DEPS imuwb_pipeline imuwb_noise)
+
+# The serial link: QtCore + Qt SerialPort only (no QtGui), its own target so that the rest of core
+# stays Qt-free. Worker object on its own QThread; see include/imuwb/link/.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core SerialPort)
+file(GLOB_RECURSE link_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/link/*.cpp)
+file(GLOB_RECURSE link_hdrs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/imuwb/link/*.hpp
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/src/link/*.hpp)
+if(link_srcs)
+  add_library(imuwb_link STATIC ${link_srcs} ${link_hdrs})
+  set_target_properties(imuwb_link PROPERTIES AUTOMOC ON POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(imuwb_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(imuwb_link PUBLIC imuwb_common imuwb_protocol imuwb_session imuwb_sim
+                                          Qt6::Core Qt6::SerialPort PRIVATE imuwb_warnings)
+else()
+  add_library(imuwb_link INTERFACE)
+  target_link_libraries(imuwb_link INTERFACE imuwb_common imuwb_protocol imuwb_session imuwb_sim
+                                             Qt6::Core Qt6::SerialPort)
+endif()
+
 # Everything UI-free, for the CLI, the UI and the tests.
 add_library(imuwb_core INTERFACE)
 target_link_libraries(imuwb_core INTERFACE imuwb_protocol imuwb_analysis imuwb_noise imuwb_session
-                                           imuwb_io imuwb_pipeline)
+                                           imuwb_io imuwb_pipeline imuwb_sim imuwb_calib)

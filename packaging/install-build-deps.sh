@@ -23,6 +23,8 @@ packages=(
   python3 python3-rosbag python3-sensor-msgs
   # GUI and report checks, packaging
   xvfb x11-utils imagemagick poppler-utils appstream desktop-file-utils dpkg-dev file
+  # a font for reports rendered on the offscreen platform; the MIME database for the package check
+  fonts-dejavu-core shared-mime-info
 )
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${packages[@]}"

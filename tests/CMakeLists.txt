@@ -9,8 +9,17 @@ target_compile_definitions(imuwb_test_support PUBLIC
   IMUWB_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
   IMUWB_BINARY_DIR_DEFAULT="${CMAKE_BINARY_DIR}")
 
-foreach(area protocol analysis noise session bag1 bag2 matlab io pipeline cli ui fuzz bench)
+foreach(area protocol analysis noise session bag1 bag2 matlab io pipeline sim link calib render
+             cli ui fuzz bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# `cmake --build --preset tsan --target imuwb_threaded_tests` builds what the tsan test preset
+# runs (label "threads"), plus the executables those tests start.
+get_property(imuwb_threaded GLOBAL PROPERTY IMUWB_THREADED_TESTS)
+add_custom_target(imuwb_threaded_tests)
+if(imuwb_threaded)
+  add_dependencies(imuwb_threaded_tests ${imuwb_threaded} imuwb)
+endif()

@@ -3,6 +3,7 @@
 #include <map>
 #include <ostream>
 
+#include "analysis_options.hpp"
 #include "cmd_decls.hpp"
 #include "imuwb/noise/units.hpp"
 #include "imuwb/pipeline/analyze.hpp"
@@ -109,31 +110,15 @@ void print_noise(const pipeline::AnalysisReport& r, Io& io) {
 int cmd_analyze(const std::vector<std::string>& argv, Io& io) {
     const Args args(argv, {"json", "max-n2"});
     std::set<std::string> known = kInputOptions;
-    known.insert({"json", "max-n2", "datasheet", "channels", "estimator", "taus", "ci"});
+    known.insert(kAnalysisOptions.begin(), kAnalysisOptions.end());
+    known.insert("json");
     args.allow_only(known);
     if (args.positional().size() != 1) throw std::invalid_argument("expects exactly one FILE");
 
-    pipeline::AnalyzeOptions opt;
-    auto& ao = opt.allan_options;
-    if (auto g = args.value("taus")) ao.grid = parse_taus(*g);
-    ao.grid.extend_to_n2 = args.flag("max-n2");
-    if (auto e = args.value("estimator")) {
-        if (!analysis::parse_estimator(*e, ao.estimator))
-            throw std::invalid_argument(
-                "--estimator expects oadev, adev, mdev, tdev, hdev, ohdev or "
-                "totdev, got '" +
-                *e + "'");
-    }
-    if (auto ci = args.value("ci")) ao.ci_level = parse_ci(*ci);
-    opt.datasheet = args.value_or("datasheet", "");
-    parse_range(args, opt.t_begin, opt.t_end);
-
+    // The same options and defaults as `imuwb report` and `imuwb export` (analysis_options.hpp).
+    pipeline::AnalyzeOptions opt = analysis_options(args);
     auto in = open_input("analyze", args.positional()[0], args, io);
-    if (auto c = args.value("channels")) {
-        opt.channels = parse_channels(*c);
-    } else if (!in.columns.empty()) {
-        opt.channels = in.columns;
-    }
+    opt.channels = channels_for(args, in.columns);
     const auto report = pipeline::analyze(in.session, opt);
     if (report.status != Status::Ok) {
         io.err << "imuwb analyze: " << args.positional()[0] << ": " << report.message << "\n";

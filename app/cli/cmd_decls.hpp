@@ -22,4 +22,23 @@ int cmd_analyze(const std::vector<std::string>& args, Io& io);
 extern const char* const kConvertUsage;
 int cmd_convert(const std::vector<std::string>& args, Io& io);
 
+extern const char* const kReportUsage;
+int cmd_report(const std::vector<std::string>& args, Io& io);
+
+extern const char* const kExportUsage;
+int cmd_export(const std::vector<std::string>& args, Io& io);
+
+extern const char* const kSimulateUsage;
+int cmd_simulate(const std::vector<std::string>& args, Io& io);
+
+// Serial link to a VN-100 (cmd_ports.cpp, cmd_identify.cpp, cmd_configure.cpp, cmd_record.cpp).
+extern const char* const kPortsUsage;
+int cmd_ports(const std::vector<std::string>& args, Io& io);
+extern const char* const kIdentifyUsage;
+int cmd_identify(const std::vector<std::string>& args, Io& io);
+extern const char* const kConfigureUsage;
+int cmd_configure(const std::vector<std::string>& args, Io& io);
+extern const char* const kRecordUsage;
+int cmd_record(const std::vector<std::string>& args, Io& io);
+
 }  // namespace imuwb::cli

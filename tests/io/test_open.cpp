@@ -139,3 +139,24 @@ TEST(Convert, RawToSessionFileToCsvKeepsEverySample) {
     EXPECT_EQ(f, ExportFormat::Mat);
     EXPECT_FALSE(export_format_from_extension("x.xyz", f));
 }
+
+// Reported by the workstation's export tests: a session exported to .mat could not be opened
+// again ("unrecognised file format") because matio wrote our descriptive text in place of
+// "MATLAB 5.0 MAT-file", which the sniffer looks for.
+TEST(Convert, MatExportOpensAgainThroughOpenSession) {
+    IMUWB_REQUIRE_SHARED(p, "raw-logs/calibration_circle.txt");
+    LoadResult a = open_session(p);
+    ASSERT_TRUE(a.ok()) << a.message;
+    const auto dir = imuwb::test::scratch_dir("io_convert_mat");
+    ASSERT_TRUE(export_session(a.session, dir / "c.mat", ExportFormat::Mat).ok());
+    EXPECT_EQ(sniff_file(dir / "c.mat"), FileFormat::Matlab);
+    LoadResult b = open_session(dir / "c.mat");
+    ASSERT_TRUE(b.ok()) << b.message;
+    ASSERT_EQ(b.session.size(), a.session.size());
+    for (std::size_t i = 0; i < a.session.size(); ++i)
+        ASSERT_EQ(ch(b.session, "gyro_z").values[i], ch(a.session, "gyro_z").values[i]) << i;
+    // The sniffer also recognises a v5 file by its version and endian bytes alone.
+    std::string head(128, ' ');
+    head.replace(124, 4, std::string("\x00\x01IM", 4));
+    EXPECT_EQ(sniff_bytes(head), FileFormat::Matlab);
+}

@@ -10,3 +10,5 @@ imuwb_add_test(NAME test_session_kill SOURCES test_kill.cpp LIBS imuwb_session L
 add_dependencies(test_session_kill session_writer_helper)
 target_compile_definitions(test_session_kill PRIVATE
   IMUWB_WRITER_HELPER="$<TARGET_FILE:session_writer_helper>")
+imuwb_add_test(NAME test_session_writer_threads SOURCES test_writer_threads.cpp LIBS imuwb_session
+               LABEL threads)

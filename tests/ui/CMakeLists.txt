@@ -1,5 +1,25 @@
+# The workstation's tests drive the real MainWindow offscreen (QT_QPA_PLATFORM=offscreen).
+# Tests whose window runs worker threads (QtConcurrent analysis, the link's QThread) are labelled
+# threads so that the TSan preset runs them.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 imuwb_add_test(NAME test_ui_smoke QT
   SOURCES test_main_window.cpp
-  LIBS imuwb_ui
+  LIBS imuwb_ui Qt6::Test
   LABEL ui)
 target_include_directories(test_ui_smoke PRIVATE ${CMAKE_SOURCE_DIR}/ui/src)
+
+imuwb_add_test(NAME test_ui_units QT
+  SOURCES test_ui_units.cpp
+  LIBS imuwb_ui Qt6::Test
+  LABEL ui)
+target_include_directories(test_ui_units PRIVATE ${CMAKE_SOURCE_DIR}/ui/src)
+
+foreach(t sessions exports live screenshots)
+  imuwb_add_test(NAME test_ui_${t} QT
+    SOURCES test_ui_${t}.cpp
+    LIBS imuwb_ui imuwb_cli Qt6::Test
+    LABEL threads
+    TIMEOUT 180)
+  target_include_directories(test_ui_${t} PRIVATE ${CMAKE_SOURCE_DIR}/ui/src
+                                                  ${CMAKE_SOURCE_DIR}/tests/support)
+endforeach()

@@ -47,6 +47,11 @@ FileFormat sniff_bytes(std::string_view h) noexcept {
     if (h.starts_with("SQLite format 3\0"sv)) return FileFormat::Ros2Sqlite;
     if (h.starts_with("\x89MCAP"sv)) return FileFormat::Mcap;
     if (h.starts_with("MATLAB 5.0") || h.starts_with("MATLAB 7.3")) return FileFormat::Matlab;
+    // A v5 file whose descriptive text was replaced: the version and endian indicator at bytes
+    // 124-127 (0x0100, "IM" as written little-endian, "MI" big-endian) still say what it is.
+    if (h.size() >= 128 &&
+        ((h.substr(124, 4) == "\x00\x01IM"sv) || (h.substr(124, 4) == "\x01\x00MI"sv)))
+        return FileFormat::Matlab;
     if (h.starts_with("\x89HDF\r\n\x1a\n"sv) ||
         (h.size() >= 520 && h.substr(512, 8) == "\x89HDF\r\n\x1a\n"sv))
         return FileFormat::Matlab;

@@ -60,6 +60,14 @@ class Builder {
     std::string file_;
 };
 
+// The 116-byte descriptive text of the header. It starts as MATLAB's own does ("MATLAB 5.0
+// MAT-file"), which is what readers (and this project's format sniffer) look for first; matio
+// would otherwise write the caller's text alone.
+std::string header_text(MatVersion v) {
+    return std::string(v == MatVersion::V73 ? "MATLAB 7.3 MAT-file" : "MATLAB 5.0 MAT-file") +
+           ", written by IMU Workbench " IMUWB_VERSION " (session export)";
+}
+
 }  // namespace
 
 void write_mat(const session::Session& s, const std::filesystem::path& file,
@@ -137,7 +145,7 @@ void write_mat(const session::Session& s, const std::filesystem::path& file,
     std::filesystem::remove(tmp, ec);
     {
         detail::FilePtr mat(
-            Mat_CreateVer(tmp.string().c_str(), "IMU Workbench session export",
+            Mat_CreateVer(tmp.string().c_str(), header_text(options.version).c_str(),
                           options.version == MatVersion::V73 ? MAT_FT_MAT73 : MAT_FT_MAT5));
         if (!mat) throw MatError(fname + ": cannot create the file: " + log.taken());
         const auto comp = options.compress && options.version == MatVersion::V5

@@ -157,35 +157,42 @@ void SessionWriter::write_marker(std::int64_t time_ns, std::string_view type,
     ++counts_.markers;
 }
 
-void SessionWriter::flush_locked(std::unique_lock<std::mutex>& lock) {
-    if (fd_ < 0 || buffer_.empty()) return;
-    std::swap(buffer_, spare_);
-    const int fd = fd_;
-    const bool sync = options_.sync;
-    // Writing happens without mu_ so that the receiving thread never waits for the disk.
+void SessionWriter::flush_buffered() {
     std::lock_guard io(io_mu_);
-    lock.unlock();
+    int fd = -1;
+    bool sync = false;
+    {
+        std::lock_guard lock(mu_);
+        if (fd_ < 0 || buffer_.empty()) return;
+        std::swap(buffer_, spare_);
+        fd = fd_;
+        sync = options_.sync;
+    }
+    // Writing happens without mu_ so that the receiving thread never waits for the disk.
     int e = write_all(fd, spare_);
     if (!e && sync && ::fdatasync(fd) != 0 && errno != EINVAL) e = errno;
     spare_.clear();
-    lock.lock();
-    if (e && !failed_) {
-        failed_ = true;
-        error_ = path_.string() + ": write failed: " + std::strerror(e);
+    if (e) {
+        std::lock_guard lock(mu_);
+        if (!failed_) {
+            failed_ = true;
+            error_ = path_.string() + ": write failed: " + std::strerror(e);
+        }
     }
 }
 
 void SessionWriter::flush() {
-    std::unique_lock lock(mu_);
-    flush_locked(lock);
+    flush_buffered();
 }
 
 void SessionWriter::flusher_loop(std::stop_token st) {
-    std::unique_lock lock(mu_);
     while (!st.stop_requested()) {
-        cv_.wait_for(lock, st, options_.flush_interval, [] { return false; });
+        {
+            std::unique_lock lock(mu_);
+            cv_.wait_for(lock, st, options_.flush_interval, [] { return false; });
+        }
         if (st.stop_requested()) break;
-        flush_locked(lock);
+        flush_buffered();
     }
 }
 
@@ -194,9 +201,18 @@ void SessionWriter::close() {
         flusher_.request_stop();
         flusher_.join();
     }
-    std::unique_lock lock(mu_);
+    flush_buffered();
+    // The trailer and the close under both locks (in order): nothing else writes meanwhile.
+    std::lock_guard io(io_mu_);
+    std::lock_guard lock(mu_);
     if (fd_ < 0) return;
-    flush_locked(lock);
+    if (!buffer_.empty()) {  // written by another thread after the flush above
+        if (const int e = write_all(fd_, buffer_); e && !failed_) {
+            failed_ = true;
+            error_ = path_.string() + ": write failed: " + std::strerror(e);
+        }
+        buffer_.clear();
+    }
     nlohmann::json end = {
         {"lines", counts_.lines},
         {"bytes_records", counts_.bytes},

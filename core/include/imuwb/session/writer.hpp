@@ -82,11 +82,13 @@ class SessionWriter {
     static std::int64_t now_ns() noexcept;
 
   private:
-    void flush_locked(std::unique_lock<std::mutex>& lock);
+    // Called with neither mutex held. Lock order everywhere: io_mu_, then mu_ (never the other
+    // way round), and mu_ is never held across a write(2).
+    void flush_buffered();
     void flusher_loop(std::stop_token st);
 
-    mutable std::mutex mu_;
-    std::mutex io_mu_;  // serialises write(2) calls, held without mu_
+    mutable std::mutex mu_;  // buffer_, fd_, counts_, failed_, error_, options_
+    std::mutex io_mu_;       // one writer of the file at a time; owns spare_
     std::condition_variable_any cv_;
     std::string buffer_;
     std::string spare_;

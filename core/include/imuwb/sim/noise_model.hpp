@@ -1,0 +1,123 @@
+#pragma once
+// The physical signal and noise model of the simulated VN-100: a stationary unit with a chosen
+// tilt, gravity and the Earth field rotated into the body frame, and per axis the IEEE 952 noise
+// terms. Plain C++20 + Eigen, deterministic across platforms for a given seed.
+//
+// Units (SI, per axis):
+//                  gyro                accel                 mag
+//   white  (N)     rad/s/sqrt(Hz)      m/s^2/sqrt(Hz)        T/sqrt(Hz)
+//   bias_inst (B)  rad/s               m/s^2                 T
+//   rate_rw   (K)  rad/s^2/sqrt(Hz)    m/s^3/sqrt(Hz)        T/s/sqrt(Hz)
+//   quant     (Q)  rad                 m/s                   T*s
+//   bias           rad/s               m/s^2                 T      (a constant offset)
+// Allan deviation of one axis: sigma^2(tau) = 3 Q^2/tau^2 + N^2/tau + (0.664 B)^2 + K^2 tau/3.
+//
+// Realisation (NoiseGenerator):
+//   white      Gaussian, per-sample standard deviation N * sqrt(rate);
+//   bias inst. a sum of first-order Gauss-Markov processes with correlation times spread
+//              geometrically (ratio sqrt(10)) from max(4/rate, 0.1 s) to 1e5 s, each with variance
+//              B^2 ln(sqrt(10)) / pi: their spectra add up to the two-sided flicker spectrum
+//              B^2 / (2 pi f), so the Allan deviation has a flat floor of 0.664 B (within a few
+//              percent) between about 3x the shortest and 1/3 of the longest correlation time;
+//   rate rw    a random walk of the rate, increments K * sqrt(1/rate);
+//   quant.     the integrated output is rounded to a step of sqrt(12) Q and differenced (Allan
+//              sigma = sqrt(3) Q / tau, the IEEE 952 quantization term). Q = 0 disables it.
+#include <array>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace imuwb::noise {
+struct Datasheet;
+}
+
+namespace imuwb::sim {
+
+struct AxisNoise {
+    double white = 0.0;             // N
+    double bias_instability = 0.0;  // B (IEEE 952: Allan floor = 0.664 B)
+    double rate_random_walk = 0.0;  // K
+    double quantization = 0.0;      // Q
+    double bias = 0.0;              // constant offset
+};
+
+struct NoiseModel {
+    std::array<AxisNoise, 3> gyro{}, accel{}, mag{};
+    // Attitude of the body relative to local NED (3-2-1), rad. Gravity and the Earth field are
+    // rotated into the body frame with it.
+    double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
+    // The Earth field in NED, tesla (default: a mid-latitude European field, about 48 uT).
+    Eigen::Vector3d earth_field_ned_T{2.0e-5, 1.0e-6, 4.4e-5};
+    double gravity_m_s2 = 9.80665;
+    double temperature_C = 25.0;
+    double temperature_drift_C_per_h = 0.0;  // linear drift of the temperature reading
+};
+
+// The model for a datasheet profile ("vn100", "VN-100", ...) found by noise::load_datasheets in
+// noise::default_datasheet_dirs(): N and B (the Allan-minimum figure / 0.664 when the datasheet
+// states the minimum) from its noise_density / bias_instability entries, K where given, and the
+// simulator's VN-100 defaults for what the datasheet does not state (gyro K, mag B/K, Q = 0).
+// Throws std::invalid_argument naming the profile and the folders searched when it is unknown.
+NoiseModel noise_model_for_profile(std::string_view name);
+NoiseModel noise_model_from_datasheet(const noise::Datasheet& sheet);
+// The built-in VN-100 figures (the vn100.json values), used when no datasheet file is found.
+NoiseModel default_vn100_model();
+
+// JSON (for session metadata): {"gyro":[{"N":..,"B":..,"K":..,"Q":..,"bias":..} x3], "accel":..,
+// "mag":.., "roll_rad":.., ..., "units": {...}}. from_json accepts the same and throws
+// std::invalid_argument with the JSON path of a bad entry.
+nlohmann::json to_json(const NoiseModel& m);
+NoiseModel noise_model_from_json(const nlohmann::json& j);
+
+// Applies command-line overrides "gyro.N=6e-5,accel.B=4e-4,mag.K=0,gyro_z.bias=1e-3,roll_deg=5,
+// pitch_deg=-2,yaw_deg=30,temp=25,temp_drift=0.5" (sensor "gyro" sets all three axes, "gyro_x"
+// one). Throws std::invalid_argument naming the bad token.
+void apply_overrides(NoiseModel& m, std::string_view spec);
+
+// Deterministic random numbers: std::mt19937_64 (fully specified by the standard) + own
+// uniform and Box-Muller normal (std::normal_distribution is implementation-defined).
+class Rng {
+  public:
+    explicit Rng(std::uint64_t seed);
+    double uniform();  // [0, 1), 53 bits
+    double normal();   // N(0, 1)
+    std::uint64_t next_u64();
+
+  private:
+    std::mt19937_64 engine_;
+    double spare_ = 0.0;
+    bool has_spare_ = false;
+};
+
+// One axis of noise at a fixed sample rate. next() returns the next output sample: bias + white +
+// bias instability + rate random walk, quantized when Q > 0, plus `signal` (the true value).
+class NoiseGenerator {
+  public:
+    NoiseGenerator(const AxisNoise& noise, double sample_rate_hz, std::uint64_t seed);
+    double next(double signal = 0.0);
+    // The same with a step of `dt` seconds since the previous sample (white noise is then the
+    // average over dt: standard deviation N / sqrt(dt); the processes propagate exactly).
+    double next_dt(double dt, double signal = 0.0);
+    double sample_rate_hz() const noexcept { return rate_; }
+    // The correlation times of the bias-instability processes (s), for tests and documentation.
+    const std::vector<double>& correlation_times() const noexcept { return taus_; }
+
+  private:
+    void set_step(double dt);
+    AxisNoise n_;
+    double rate_;
+    Rng rng_;
+    std::vector<double> taus_, a_, drive_, gm_;
+    double var_ = 0.0;   // variance of each bias-instability process
+    double step_ = 0.0;  // the dt a_ and drive_ are for
+    double rrw_ = 0.0;
+    double integral_ = 0.0;        // integrated value (for quantization)
+    double quant_integral_ = 0.0;  // its last rounded value
+};
+
+}  // namespace imuwb::sim

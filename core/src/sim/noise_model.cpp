@@ -1,0 +1,283 @@
+// Noise models from datasheet profiles, JSON and command-line overrides (noise_model.hpp).
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "imuwb/noise/datasheet.hpp"
+#include "imuwb/noise/units.hpp"
+#include "imuwb/protocol/number.hpp"
+#include "imuwb/sim/noise_model.hpp"
+
+namespace imuwb::sim {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Figures the datasheet does not state, and the fixed biases of the simulated unit.
+void fill_unstated(NoiseModel& m) {
+    for (auto& a : m.gyro)
+        if (a.rate_random_walk == 0) a.rate_random_walk = 1.0e-6;  // rad/s^2/sqrt(Hz)
+    const double gyro_bias[3] = {2.0e-4, -1.5e-4, 1.0e-4};         // rad/s
+    const double accel_bias[3] = {0.02, -0.015, 0.03};             // m/s^2
+    for (std::size_t i = 0; i < 3; ++i) {
+        m.gyro[i].bias = gyro_bias[i];
+        m.accel[i].bias = accel_bias[i];
+    }
+    m.roll_rad = 0.8 * kDeg;
+    m.pitch_rad = -1.2 * kDeg;
+    m.yaw_rad = 42.0 * kDeg;
+}
+
+// The first comparable entry of `p` in SI, or 0.
+double spec_si(const noise::SensorSpec& s, noise::SpecParameter p) {
+    for (const auto& e : s.specs) {
+        if (e.parameter != p || !e.compare) continue;
+        double v = e.value * noise::Unit::parse(e.unit).scale;
+        if (p == noise::SpecParameter::BiasInstability && e.sigma_min_convention)
+            v /= noise::kFlickerFloor;
+        return v;
+    }
+    return 0.0;
+}
+
+void fill_sensor(std::array<AxisNoise, 3>& axes, const noise::SensorSpec* s) {
+    if (!s) return;
+    AxisNoise a;
+    a.white = spec_si(*s, noise::SpecParameter::NoiseDensity);
+    a.bias_instability = spec_si(*s, noise::SpecParameter::BiasInstability);
+    a.rate_random_walk = spec_si(*s, noise::SpecParameter::RateRandomWalk);
+    a.quantization = spec_si(*s, noise::SpecParameter::Quantization);
+    axes = {a, a, a};
+}
+
+nlohmann::json axis_json(const AxisNoise& a) {
+    return {{"N", a.white},
+            {"B", a.bias_instability},
+            {"K", a.rate_random_walk},
+            {"Q", a.quantization},
+            {"bias", a.bias}};
+}
+
+double number_at(const nlohmann::json& j, const std::string& key, const std::string& path) {
+    if (!j.contains(key)) return 0.0;
+    const auto& v = j.at(key);
+    if (!v.is_number())
+        throw std::invalid_argument("noise model: " + path + "/" + key + ": expected a number");
+    return v.get<double>();
+}
+
+void axes_from_json(std::array<AxisNoise, 3>& axes, const nlohmann::json& j,
+                    const std::string& name) {
+    if (!j.contains(name)) return;
+    const auto& arr = j.at(name);
+    if (!arr.is_array() || arr.size() != 3)
+        throw std::invalid_argument("noise model: /" + name + ": expected an array of 3 axes");
+    for (std::size_t i = 0; i < 3; ++i) {
+        const std::string path = "/" + name + "/" + std::to_string(i);
+        if (!arr[i].is_object())
+            throw std::invalid_argument("noise model: " + path + ": expected an object");
+        axes[i].white = number_at(arr[i], "N", path);
+        axes[i].bias_instability = number_at(arr[i], "B", path);
+        axes[i].rate_random_walk = number_at(arr[i], "K", path);
+        axes[i].quantization = number_at(arr[i], "Q", path);
+        axes[i].bias = number_at(arr[i], "bias", path);
+    }
+}
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
+        s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t'))
+        s.remove_suffix(1);
+    return s;
+}
+
+double* axis_term(AxisNoise& a, std::string_view term) {
+    if (term == "N" || term == "white") return &a.white;
+    if (term == "B" || term == "bias_instability") return &a.bias_instability;
+    if (term == "K" || term == "rate_random_walk") return &a.rate_random_walk;
+    if (term == "Q" || term == "quantization") return &a.quantization;
+    if (term == "bias") return &a.bias;
+    return nullptr;
+}
+
+}  // namespace
+
+NoiseModel default_vn100_model() {
+    // The figures of resources/datasheets/vn100.json (vectornav-protocol.md section 6).
+    NoiseModel m;
+    AxisNoise g;
+    g.white = 0.0035 * kDeg;                                           // 0.0035 deg/s/sqrt(Hz)
+    g.bias_instability = 10.0 * kDeg / 3600.0 / noise::kFlickerFloor;  // sigma_min 10 deg/h
+    AxisNoise a;
+    a.white = 0.14e-3 * 9.80665;                                    // 0.14 mg/sqrt(Hz)
+    a.bias_instability = 0.04e-3 * 9.80665 / noise::kFlickerFloor;  // sigma_min 0.04 mg
+    a.rate_random_walk = 5e-5;                                      // m/s^3/sqrt(Hz)
+    AxisNoise b;
+    b.white = 140e-6 * 1e-4;  // 140 uGauss/sqrt(Hz)
+    m.gyro = {g, g, g};
+    m.accel = {a, a, a};
+    m.mag = {b, b, b};
+    fill_unstated(m);
+    return m;
+}
+
+NoiseModel noise_model_from_datasheet(const noise::Datasheet& sheet) {
+    NoiseModel m;
+    fill_sensor(m.gyro, sheet.sensor("gyro"));
+    fill_sensor(m.accel, sheet.sensor("accel"));
+    fill_sensor(m.mag, sheet.sensor("mag"));
+    fill_unstated(m);
+    return m;
+}
+
+NoiseModel noise_model_for_profile(std::string_view name) {
+    const auto dirs = noise::default_datasheet_dirs();
+    const auto lib = noise::load_datasheets(dirs);
+    if (const auto* sheet = lib.find(name)) return noise_model_from_datasheet(*sheet);
+    std::string lower;
+    for (char c : name)
+        if (c != '-' && c != '_' && c != ' ') lower.push_back(static_cast<char>(std::tolower(c)));
+    if (lower == "vn100") return default_vn100_model();  // no datasheet folder installed
+    std::string msg = "unknown simulator profile '" + std::string(name) + "' (known:";
+    for (const auto& s : lib.sheets)
+        msg.append(" ").append(s.model);  // (append: GCC 12 -O3 gives a false -Wrestrict on
+                                          // "lit" + std::string)
+    if (lib.sheets.empty()) msg += " vn100";
+    msg += "; datasheet folders searched:";
+    for (const auto& d : lib.searched)
+        msg.append(" ").append(d.string());
+    msg += ")";
+    throw std::invalid_argument(msg);
+}
+
+nlohmann::json to_json(const NoiseModel& m) {
+    nlohmann::json j;
+    for (const auto& [name, axes] :
+         {std::pair<const char*, const std::array<AxisNoise, 3>*>{"gyro", &m.gyro},
+          {"accel", &m.accel},
+          {"mag", &m.mag}}) {
+        nlohmann::json arr = nlohmann::json::array();
+        for (const auto& a : *axes)
+            arr.push_back(axis_json(a));
+        j[name] = arr;
+    }
+    j["roll_rad"] = m.roll_rad;
+    j["pitch_rad"] = m.pitch_rad;
+    j["yaw_rad"] = m.yaw_rad;
+    j["earth_field_ned_T"] = {m.earth_field_ned_T.x(), m.earth_field_ned_T.y(),
+                              m.earth_field_ned_T.z()};
+    j["gravity_m_s2"] = m.gravity_m_s2;
+    j["temperature_C"] = m.temperature_C;
+    j["temperature_drift_C_per_h"] = m.temperature_drift_C_per_h;
+    j["units"] = {
+        {"gyro",
+         {{"N", "rad/s/sqrt(Hz)"},
+          {"B", "rad/s"},
+          {"K", "rad/s^2/sqrt(Hz)"},
+          {"Q", "rad"},
+          {"bias", "rad/s"}}},
+        {"accel",
+         {{"N", "m/s^2/sqrt(Hz)"},
+          {"B", "m/s^2"},
+          {"K", "m/s^3/sqrt(Hz)"},
+          {"Q", "m/s"},
+          {"bias", "m/s^2"}}},
+        {"mag",
+         {{"N", "T/sqrt(Hz)"}, {"B", "T"}, {"K", "T/s/sqrt(Hz)"}, {"Q", "T*s"}, {"bias", "T"}}},
+        {"B_convention", "IEEE 952: Allan floor = 0.664 B"}};
+    return j;
+}
+
+NoiseModel noise_model_from_json(const nlohmann::json& j) {
+    if (!j.is_object()) throw std::invalid_argument("noise model: expected a JSON object");
+    NoiseModel m;
+    axes_from_json(m.gyro, j, "gyro");
+    axes_from_json(m.accel, j, "accel");
+    axes_from_json(m.mag, j, "mag");
+    m.roll_rad = number_at(j, "roll_rad", "");
+    m.pitch_rad = number_at(j, "pitch_rad", "");
+    m.yaw_rad = number_at(j, "yaw_rad", "");
+    if (j.contains("earth_field_ned_T")) {
+        const auto& f = j.at("earth_field_ned_T");
+        if (!f.is_array() || f.size() != 3 || !f[0].is_number() || !f[1].is_number() ||
+            !f[2].is_number())
+            throw std::invalid_argument("noise model: /earth_field_ned_T: expected 3 numbers");
+        m.earth_field_ned_T = {f[0].get<double>(), f[1].get<double>(), f[2].get<double>()};
+    }
+    if (j.contains("gravity_m_s2")) m.gravity_m_s2 = number_at(j, "gravity_m_s2", "");
+    if (j.contains("temperature_C")) m.temperature_C = number_at(j, "temperature_C", "");
+    m.temperature_drift_C_per_h = number_at(j, "temperature_drift_C_per_h", "");
+    return m;
+}
+
+void apply_overrides(NoiseModel& m, std::string_view spec) {
+    std::size_t pos = 0;
+    while (pos <= spec.size()) {
+        std::size_t comma = spec.find(',', pos);
+        if (comma == std::string_view::npos) comma = spec.size();
+        const std::string_view token = trim(spec.substr(pos, comma - pos));
+        pos = comma + 1;
+        if (token.empty()) {
+            if (comma >= spec.size()) break;
+            continue;
+        }
+        const auto eq = token.find('=');
+        if (eq == std::string_view::npos)
+            throw std::invalid_argument("noise override '" + std::string(token) +
+                                        "': expected KEY=VALUE (e.g. gyro.N=6e-5)");
+        const std::string_view key = trim(token.substr(0, eq));
+        double value = 0;
+        if (protocol::parse_double(trim(token.substr(eq + 1)), value) != protocol::NumberStatus::Ok)
+            throw std::invalid_argument("noise override '" + std::string(token) +
+                                        "': the value is not a number");
+        if (key == "roll_deg") {
+            m.roll_rad = value * kDeg;
+        } else if (key == "pitch_deg") {
+            m.pitch_rad = value * kDeg;
+        } else if (key == "yaw_deg") {
+            m.yaw_rad = value * kDeg;
+        } else if (key == "temp") {
+            m.temperature_C = value;
+        } else if (key == "temp_drift") {
+            m.temperature_drift_C_per_h = value;
+        } else if (key == "field_n" || key == "field_e" || key == "field_d") {
+            m.earth_field_ned_T[key == "field_n" ? 0 : key == "field_e" ? 1 : 2] = value;
+        } else {
+            const auto dot = key.find('.');
+            if (dot == std::string_view::npos)
+                throw std::invalid_argument(
+                    "noise override '" + std::string(token) +
+                    "': unknown key (expected SENSOR.TERM, roll_deg, pitch_deg, yaw_deg, temp, "
+                    "temp_drift, field_n, field_e or field_d)");
+            std::string_view sensor = key.substr(0, dot);
+            const std::string_view term = key.substr(dot + 1);
+            int axis = -1;
+            if (sensor.size() > 2 && sensor[sensor.size() - 2] == '_') {
+                const char c = sensor.back();
+                if (c >= 'x' && c <= 'z') {
+                    axis = c - 'x';
+                    sensor.remove_suffix(2);
+                }
+            }
+            std::array<AxisNoise, 3>* axes = sensor == "gyro"    ? &m.gyro
+                                             : sensor == "accel" ? &m.accel
+                                             : sensor == "mag"   ? &m.mag
+                                                                 : nullptr;
+            if (!axes || !axis_term((*axes)[0], term))
+                throw std::invalid_argument("noise override '" + std::string(token) +
+                                            "': expected gyro|accel|mag[_x|_y|_z].N|B|K|Q|bias");
+            if (term != "bias" && value < 0)
+                throw std::invalid_argument("noise override '" + std::string(token) +
+                                            "': a noise term cannot be negative");
+            for (int i = 0; i < 3; ++i)
+                if (axis < 0 || axis == i)
+                    *axis_term((*axes)[static_cast<std::size_t>(i)], term) = value;
+        }
+        if (comma >= spec.size()) break;
+    }
+}
+
+}  // namespace imuwb::sim

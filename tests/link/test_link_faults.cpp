@@ -1,0 +1,163 @@
+// Faults over real pseudo-terminals: garbage and bad checksums are counted, skipped and kept in
+// the file; a stalled device and an unplug are detected and reported; reconnecting resumes the
+// recording in the same session file with the gap marked.
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "imuwb/protocol/line.hpp"
+#include "imuwb/session/reader.hpp"
+#include "pty_fixture.hpp"
+
+using namespace imuwb;
+using namespace imuwb::link;
+using namespace imuwb::link::test;
+
+namespace {
+
+sim::SimOptions simWith(const std::string& faults, double rate_hz = 50) {
+    sim::SimOptions o;
+    o.baud = 115200;
+    o.rate_hz = rate_hz;
+    o.faults = sim::parse_faults(faults);
+    o.seed = 7;
+    return o;
+}
+
+bool openAndStream(Link& link, Recorder& rec, const QString& port) {
+    link.open(port, 115200);
+    return waitUntil([&] { return rec.streaming() || !rec.errors.empty(); }, 8000) &&
+           rec.streaming();
+}
+
+}  // namespace
+
+TEST(LinkFaults, GarbageAndBadChecksumsAreCountedSkippedAndRecorded) {
+    app();
+    PtyRig rig("garbage", simWith("corrupt=0.1,garbage=0.1"));
+    Link link(nullptr, fastOptions());
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    const auto file = rig.dir / "garbage.imuwb";
+    link.startRecording(QString::fromStdString(file.string()));
+    ASSERT_TRUE(waitUntil([&] { return !rec.started.empty(); }, 2000));
+    spin(2500);
+    link.stopRecording();
+    ASSERT_TRUE(waitUntil([&] { return !rec.stopped.empty(); }, 3000));
+    ASSERT_FALSE(rec.health.empty());
+    const Health h = rec.health.back();
+    EXPECT_GT(h.checksum_failures, 0u);
+    EXPECT_GT(h.skipped_bytes, 0u);
+    EXPECT_GT(h.lines_good, 80u);
+    // Only verified lines reach the ring.
+    std::vector<LiveSample> got;
+    link.samples().pop_all(got);
+    ASSERT_FALSE(got.empty());
+    for (const auto& s : got)
+        ASSERT_EQ(protocol::check_line(s.sample.raw).status, protocol::LineStatus::Ok)
+            << s.sample.raw;
+    // The file keeps the corrupt lines and the garbage: the emitted lines (corrupt ones too)
+    // from the first recorded one on are all there, in order.
+    const FileContents fc = readSessionFile(file);
+    ASSERT_TRUE(fc.error.empty()) << fc.error;
+    const auto emitted = rig.emitted->snapshot();
+    const auto recorded = asyncLines(fc.lines);
+    ASSERT_FALSE(recorded.empty());
+    const auto first = std::find(emitted.begin(), emitted.end(), recorded.front());
+    ASSERT_NE(first, emitted.end());
+    std::size_t bad_in_file = 0;
+    for (std::size_t i = 0; i < recorded.size(); ++i) {
+        ASSERT_EQ(recorded[i], *(first + static_cast<std::ptrdiff_t>(i))) << "record " << i;
+        if (protocol::check_line(recorded[i]).status != protocol::LineStatus::Ok) ++bad_in_file;
+    }
+    EXPECT_GT(bad_in_file, 0u);
+    // The garbage is in the file too, as Bytes records between the lines.
+    std::size_t line_bytes = 0;
+    for (const auto& l : fc.lines)
+        line_bytes += l.size() + 2;
+    EXPECT_GT(fc.received.size(), line_bytes);
+    link.shutdown();
+}
+
+TEST(LinkFaults, AStalledDeviceIsReportedAndTheRecoveryToo) {
+    app();
+    PtyRig rig("stall", simWith(""));
+    Link link(nullptr, fastOptions());
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    spin(300);
+    EXPECT_FALSE(rec.hasError(LinkError::Kind::Stalled));
+    rig.dev->set_stalled(true);
+    ASSERT_TRUE(waitUntil([&] { return rec.hasError(LinkError::Kind::Stalled); }, 3000));
+    EXPECT_TRUE(rec.errors.back().message.contains(rig.port()));
+    rig.dev->set_stalled(false);
+    ASSERT_TRUE(waitUntil(
+        [&] {
+            return std::any_of(rec.warnings.begin(), rec.warnings.end(),
+                               [](const QString& w) { return w.contains("flowing again"); });
+        },
+        3000));
+    EXPECT_EQ(link.state(), LinkState::Streaming);
+    link.shutdown();
+}
+
+TEST(LinkFaults, UnplugIsDetectedAndReconnectResumesTheSameSessionWithTheGapMarked) {
+    app();
+    PtyRig rig("unplug", simWith(""));
+    Link link(nullptr, fastOptions());
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    const auto file = rig.dir / "unplug.imuwb";
+    link.startRecording(QString::fromStdString(file.string()));
+    ASSERT_TRUE(waitUntil([&] { return !rec.started.empty(); }, 2000));
+    spin(800);
+    rig.dev->unplug();
+    ASSERT_TRUE(waitUntil([&] { return rec.hasError(LinkError::Kind::Disconnected); }, 3000));
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Reconnecting; }, 1000));
+    // What was recorded before the unplug is in the file (the writer flushes within 200 ms).
+    spin(250);
+    const FileContents mid = readSessionFile(file);
+    const std::size_t before = asyncLines(mid.lines).size();
+    EXPECT_GT(before, 10u);
+    spin(300);
+    rig.dev->replug();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Streaming; }, 8000))
+        << rec.errorText();
+    spin(800);
+    link.stopRecording();
+    ASSERT_TRUE(waitUntil([&] { return !rec.stopped.empty(); }, 3000));
+    const FileContents fc = readSessionFile(file);
+    ASSERT_TRUE(fc.error.empty()) << fc.error;
+    EXPECT_TRUE(fc.closed_cleanly);
+    EXPECT_EQ(rec.started.size(), 1u);  // one session, not two
+    ASSERT_GE(fc.markers.size(), 2u);
+    EXPECT_NE(fc.markers[0].find("GAP"), std::string::npos) << fc.markers[0];
+    EXPECT_NE(fc.markers[1].find("reconnected"), std::string::npos) << fc.markers[1];
+    EXPECT_GT(asyncLines(fc.lines).size(), before + 10);
+    // The session loads, with its markers.
+    const auto loaded = session::load_session(file);
+    ASSERT_TRUE(loaded.ok()) << loaded.message;
+    EXPECT_GT(loaded.session.size(), before + 10);
+    link.shutdown();
+}
+
+TEST(LinkFaults, WithoutAutoReconnectAnUnplugClosesTheFileCleanly) {
+    app();
+    PtyRig rig("unplug_noreconnect", simWith(""));
+    Link link(nullptr, fastOptions());
+    link.setAutoReconnect(false);
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    const auto file = rig.dir / "closed.imuwb";
+    link.startRecording(QString::fromStdString(file.string()));
+    ASSERT_TRUE(waitUntil([&] { return !rec.started.empty(); }, 2000));
+    spin(500);
+    rig.dev->unplug();
+    ASSERT_TRUE(waitUntil([&] { return !rec.stopped.empty(); }, 3000));
+    EXPECT_TRUE(rec.hasError(LinkError::Kind::Disconnected));
+    EXPECT_TRUE(waitUntil([&] { return link.state() == LinkState::Error; }, 1000));
+    const FileContents fc = readSessionFile(file);
+    EXPECT_TRUE(fc.closed_cleanly);
+    EXPECT_FALSE(asyncLines(fc.lines).empty());
+    link.shutdown();
+}

@@ -1,0 +1,165 @@
+// The Live page against the in-process Simulated VN-100 at 200 Hz, through the real window: the
+// plots update every frame, a recording loses nothing (every line the link wrote is in the file,
+// and the file holds at least every sample the view saw), and the display tick stays under
+// 33 ms (its 99th percentile is printed).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include <QLineSeries>
+
+#include <gtest/gtest.h>
+
+#include "connection_panel.hpp"
+#include "imuwb/io/open.hpp"
+#include "live_dashboard.hpp"
+#include "live_page.hpp"
+#include "main_window.hpp"
+#include "recording_panel.hpp"
+#include "ui_test_util.hpp"
+
+namespace {
+
+using imuwb::link::LinkState;
+
+TEST(LivePage, SimulatedVn100At200HzPlotsRecordsEverythingAndKeepsFramesShort) {
+    imuwb::test::ui_app();
+    imuwb::ui::WindowOptions o;
+    o.confirm_close = false;
+    o.restore_settings = false;
+    imuwb::ui::MainWindow w(nullptr, o);
+    w.resize(1400, 900);
+    w.show();
+    auto* live = w.live();
+    auto* link = live->linkObject();
+    ASSERT_NE(link, nullptr);
+    QObject::connect(link, &imuwb::link::Link::stateChanged, [](LinkState st) {
+        std::printf("link state: %s\n", imuwb::link::to_string(st));
+    });
+    QObject::connect(link, &imuwb::link::Link::errorOccurred, [](const imuwb::link::LinkError& e) {
+        std::printf("link error: %s\n", e.message.toStdString().c_str());
+    });
+    live->connectSimulated();
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return link->state() == LinkState::Streaming; }, 15000))
+        << "link state " << imuwb::link::to_string(link->state()) << "; "
+        << live->connection()->errorText().toStdString();
+    EXPECT_FALSE(live->connection()->identityText().isEmpty());
+
+    // 200 Hz YMR needs more than 115200 baud: the configuration changes both.
+    imuwb::link::DeviceConfig cfg;
+    cfg.baud = 921600;
+    cfg.rate_hz = 200;
+    link->configure(cfg);
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] {
+            return live->health().configured_rate_hz == 200 && live->health().lines_per_s > 150;
+        },
+        15000))
+        << "rate " << live->health().configured_rate_hz << " Hz, " << live->health().lines_per_s
+        << " lines/s; " << live->connection()->errorText().toStdString();
+
+    const auto dir = imuwb::test::scratch_dir("ui_live");
+    const auto path = dir / "live.imuwb";
+    QString finished_path;
+    quint64 finished_lines = 0;
+    QObject::connect(live->recorder(), &imuwb::ui::RecordingPanel::finished,
+                     [&](const QString& p, quint64 n) {
+                         finished_path = p;
+                         finished_lines = n;
+                     });
+    live->recorder()->start(QString::fromStdString(path.string()), QStringLiteral("ui live test"));
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return live->isRecording(); }, 5000));
+    live->clearFrameTimes();
+
+    // Plots update: the gyro x series changes between frames while data flows.
+    auto* gx = live->dashboard()->series(imuwb::ui::Group::Gyro, 0);
+    QTest::qWait(1000);
+    const auto before = gx->points();
+    QTest::qWait(1500);
+    const auto after = gx->points();
+    EXPECT_GT(after.size(), 50);
+    EXPECT_NE(before, after);
+    EXPECT_TRUE(
+        w.findChild<QLabel*>(QStringLiteral("liveStatus"))->text().contains(QStringLiteral("REC")));
+    QTest::qWait(2500);
+
+    live->recorder()->stop();
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return !finished_path.isEmpty(); }, 10000));
+    QTest::qWait(100);  // the last tick drains what arrived before the stop
+    live->tick();
+    const auto& view = live->buffer();  // cleared when the recording started
+    const auto frames = live->frameTimes();
+    const auto health = live->health();
+
+    // Nothing recorded is lost: every line the link counted is in the file, the file decodes
+    // without a bad line, and it holds at least every sample the view received.
+    const auto r = imuwb::io::open_session(path);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(r.session.report.lines_bad, 0u);
+    // Every sample the view received while recording (bar a few at either end, which may have
+    // arrived just before the start or after the stop) is in the file, in order, none missing.
+    const auto* fx = r.session.find("gyro_x");
+    const auto* fy = r.session.find("gyro_y");
+    ASSERT_TRUE(fx && fy);
+    ASSERT_GT(view.size(), 400u);
+    const auto vx = view.channel(0), vy = view.channel(1);
+    std::size_t j = 0;
+    while (j < fx->values.size() && !(fx->values[j] == vx[50] && fy->values[j] == vy[50]))
+        ++j;
+    ASSERT_LT(j, fx->values.size()) << "the view's 50th sample is not in the file";
+    std::size_t matched = 0;
+    for (std::size_t i = 50; i + 50 < view.size(); ++i, ++j) {
+        ASSERT_LT(j, fx->values.size());
+        ASSERT_EQ(vx[i], fx->values[j]) << "view sample " << i << ", file sample " << j;
+        ASSERT_EQ(vy[i], fy->values[j]) << "view sample " << i << ", file sample " << j;
+        ++matched;
+    }
+    EXPECT_GT(matched, 300u);
+    EXPECT_GE(finished_lines, r.session.size());
+    EXPECT_GT(r.session.size(), 200u * 4);
+    EXPECT_NEAR(r.session.rate_hz, 200.0, 10.0);
+    EXPECT_EQ(health.ring_overflows, 0u);
+    EXPECT_GT(live->recorder()->adevSamples(0), 200u * 3);
+
+    // The display tick: drain + decimate + one replace() per series.
+    ASSERT_GT(frames.size(), 50u);
+    const auto p = [](std::vector<double> v, double q) {
+        std::sort(v.begin(), v.end());
+        return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+    };
+    const auto& cpu = live->frameCpuTimes();
+    std::printf(
+        "live frame at 200 Hz, %zu frames: wall median %.2f ms, p99 %.2f ms; GUI-thread "
+        "CPU median %.2f ms, p99 %.2f ms\n",
+        frames.size(), p(frames, 0.5), p(frames, 0.99), p(cpu, 0.5), p(cpu, 0.99));
+    // The frame's own cost; wall time on a shared CI machine also holds the time the thread
+    // waited for a core (printed above, and measured unloaded by bench_ui_live_frame).
+    EXPECT_LT(p(cpu, 0.99), 33.0);
+    w.close();
+}
+
+TEST(LivePage, ClosingTheWindowWhileRecordingClosesTheFile) {
+    imuwb::test::ui_app();
+    const auto dir = imuwb::test::scratch_dir("ui_live_close");
+    const auto path = dir / "closing.imuwb";
+    {
+        imuwb::ui::WindowOptions o;
+        o.confirm_close = false;  // the question is answered "close"
+        o.restore_settings = false;
+        imuwb::ui::MainWindow w(nullptr, o);
+        w.show();
+        w.live()->connectSimulated();
+        ASSERT_TRUE(imuwb::test::wait_for(
+            [&] { return w.live()->linkObject()->state() == LinkState::Streaming; }, 15000));
+        w.live()->recorder()->start(QString::fromStdString(path.string()), {});
+        ASSERT_TRUE(imuwb::test::wait_for([&] { return w.live()->isRecording(); }, 5000));
+        QTest::qWait(1000);
+        EXPECT_TRUE(w.close());
+    }
+    const auto r = imuwb::io::open_session(path);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_TRUE(r.session.report.closed_cleanly);
+    EXPECT_GT(r.session.size(), 20u);
+}
+
+}  // namespace

@@ -1,0 +1,73 @@
+// An offscreen screenshot of each main view of the real window (Live against the Simulated
+// VN-100, Overview, Allan and Parameters of a real recording). Written to IMUWB_SCREENSHOT_DIR
+// when set (docs/screenshots/ is made that way), else to the test's scratch folder; each image
+// must have the window's size and not be blank.
+#include <cstdlib>
+#include <filesystem>
+
+#include <QImage>
+
+#include <gtest/gtest.h>
+
+#include "allan_view.hpp"
+#include "live_page.hpp"
+#include "main_window.hpp"
+#include "overview_view.hpp"
+#include "parameter_view.hpp"
+#include "ui_test_util.hpp"
+
+namespace {
+
+int colours(const QImage& img) {
+    QSet<QRgb> seen;
+    for (int y = 0; y < img.height(); y += 5)
+        for (int x = 0; x < img.width(); x += 5)
+            seen.insert(img.pixel(x, y));
+    return static_cast<int>(seen.size());
+}
+
+TEST(Screenshots, EachMainViewRendersOffscreen) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(file, "matlab/stationary_imu_data.mat");
+    const char* env = std::getenv("IMUWB_SCREENSHOT_DIR");
+    const std::filesystem::path dir =
+        env ? std::filesystem::path(env) : imuwb::test::scratch_dir("ui_screenshots");
+    std::filesystem::create_directories(dir);
+    imuwb::ui::WindowOptions o;
+    o.confirm_close = false;
+    o.restore_settings = false;
+    imuwb::ui::MainWindow w(nullptr, o);
+    w.resize(1600, 1000);
+    w.show();
+    w.live()->connectSimulated();
+    w.openFile(QString::fromStdString(file.string()));
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] { return !w.document()->busy() && w.document()->report(); }, 60000));
+    w.overview()->setSelection(230.0, 1140.0);  // the bumps cut out
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] {
+            const auto r = w.document()->report();
+            return !w.document()->busy() && r && r->t_begin > 229.0;
+        },
+        60000));
+    const struct {
+        QWidget* page;
+        const char* name;
+    } views[] = {{w.live(), "live.png"},
+                 {w.overview(), "overview.png"},
+                 {w.allan(), "allan.png"},
+                 {w.parameters(), "parameters.png"}};
+    for (const auto& v : views) {
+        w.tabs()->setCurrentWidget(v.page);
+        QTest::qWait(v.page == w.live() ? 3000 : 300);  // the live view fills in
+        const QImage img = w.grab().toImage();
+        const auto path = dir / v.name;
+        ASSERT_TRUE(img.save(QString::fromStdString(path.string())));
+        const QImage back(QString::fromStdString(path.string()));
+        EXPECT_EQ(back.size(), w.size()) << v.name;
+        EXPECT_GT(colours(back), 20) << v.name << " looks blank";
+    }
+    w.close();
+}
+
+}  // namespace

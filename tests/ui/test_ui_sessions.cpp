@@ -1,0 +1,262 @@
+// The workstation driven offscreen through its real MainWindow: open each kind of file from
+// ../shared/data, let the analysis run in its worker, and check that what the window shows (the
+// statistics table, the Allan plot, the parameter table) is what `imuwb analyze` prints for the
+// same input.
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <QComboBox>
+#include <QTableWidget>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "allan_view.hpp"
+#include "cli/cli.hpp"
+#include "main_window.hpp"
+#include "overview_view.hpp"
+#include "parameter_view.hpp"
+#include "ui_test_util.hpp"
+
+namespace {
+
+using imuwb::ui::MainWindow;
+using imuwb::ui::WindowOptions;
+
+WindowOptions analysis_only() {
+    WindowOptions o;
+    o.live = false;
+    o.confirm_close = false;
+    o.restore_settings = false;
+    return o;
+}
+
+// Opens `path` and waits for its analysis; false (with a message) on failure.
+::testing::AssertionResult open_and_analyse(MainWindow& w, const std::string& path,
+                                            int timeout_ms = 60000) {
+    w.openFile(QString::fromStdString(path));
+    const bool done = imuwb::test::wait_for(
+        [&] {
+            return !w.document()->busy() &&
+                   (w.document()->report() || w.statusText().contains(QLatin1String("rror")));
+        },
+        timeout_ms);
+    if (!done || !w.document()->report() || w.document()->path() != QString::fromStdString(path))
+        return ::testing::AssertionFailure() << path << ": no analysis within " << timeout_ms
+                                             << " ms; status: " << w.statusText().toStdString();
+    return ::testing::AssertionSuccess();
+}
+
+nlohmann::json cli_analyze(const std::vector<std::string>& args) {
+    std::ostringstream out, err;
+    std::vector<std::string> a = {"analyze"};
+    a.insert(a.end(), args.begin(), args.end());
+    a.push_back("--json");
+    const int rc = imuwb::cli::run(a, out, err);
+    EXPECT_EQ(rc, 0) << err.str();
+    return rc == 0 ? nlohmann::json::parse(out.str()) : nlohmann::json();
+}
+
+double rel(double a, double b) {
+    return std::abs(a - b) / std::max(std::abs(b), 1e-300);
+}
+
+// Every resolved cell of the window's parameter table (SI units, "fit, else slope") against the
+// CLI's fit/slope value of the same channel and term.
+void expect_table_matches_cli(const MainWindow& w, const nlohmann::json& cli) {
+    const auto& data = w.parameters()->data();
+    int compared = 0;
+    for (const auto& sec : data.sections)
+        for (const auto& row : sec.rows)
+            for (std::size_t i = 0; i < row.cells.size(); ++i) {
+                const auto& cell = row.cells[i];
+                const nlohmann::json* ch = nullptr;
+                for (const auto& c : cli["channels"])
+                    if (c["name"] == row.channels[i]) ch = &c;
+                ASSERT_NE(ch, nullptr) << row.channels[i] << " missing from the CLI output";
+                const auto& n = (*ch)["noise"];
+                if (row.key == "sigma_min") {
+                    ASSERT_TRUE(cell.resolved);
+                    EXPECT_LT(rel(cell.value, n["sigma_min"].get<double>()), 1e-9)
+                        << row.channels[i];
+                    ++compared;
+                    continue;
+                }
+                const auto& term = n[cell.method == "fit" ? "fit" : "slope"]["terms"][row.key];
+                EXPECT_EQ(cell.resolved, term["resolved"].get<bool>())
+                    << row.channels[i] << " " << row.key;
+                if (cell.resolved && term["resolved"].get<bool>()) {
+                    EXPECT_LT(rel(cell.value, term["value"].get<double>()), 1e-9)
+                        << row.channels[i] << " " << row.key;
+                    ++compared;
+                }
+            }
+    EXPECT_GT(compared, 0) << "no resolved parameter to compare";
+}
+
+struct SharedFile {
+    const char* path;
+    const char* loader_hint;  // part of the loader name the window reports
+};
+
+class OpensSharedFile : public ::testing::TestWithParam<SharedFile> {};
+
+TEST_P(OpensSharedFile, ShowsWhatTheLoaderFoundAndTheCliNumbers) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(file, GetParam().path);
+    MainWindow w(nullptr, analysis_only());
+    w.show();
+    ASSERT_TRUE(open_and_analyse(w, file.string()));
+    const auto s = w.document()->session();
+    const auto r = w.document()->report();
+    ASSERT_TRUE(s && r);
+    // The session panel names the loader and the clock it used.
+    const QString info =
+        w.findChild<QWidget*>(QStringLiteral("sessionInfo"))->property("plainText").toString();
+    EXPECT_TRUE(info.contains(QString::fromStdString(s->report.loader))) << info.toStdString();
+    EXPECT_TRUE(info.contains(QString::fromStdString(s->report.clock))) << info.toStdString();
+    EXPECT_TRUE(info.contains(QLatin1String(GetParam().loader_hint))) << info.toStdString();
+    for (const auto& warning : s->report.warnings)
+        EXPECT_TRUE(info.contains(QString::fromStdString(warning)));
+    // The overview plots every group the session has, decimated to at most 4 points a pixel.
+    auto* gyro = w.overview()->plot(imuwb::ui::Group::Gyro);
+    if (s->find("gyro_x")) {
+        ASSERT_EQ(gyro->traceCount(), 3);
+        EXPECT_GT(gyro->series(0)->count(), 1);
+        EXPECT_LE(gyro->series(0)->count(), 4 * 2000 + 4);
+    }
+    // The statistics table: one row per analysed channel, the mean as the CLI prints it.
+    const auto cli = cli_analyze({file.string(), "--datasheet", "VN-100"});
+    auto* table = w.overview()->statsTable();
+    ASSERT_EQ(table->rowCount(), static_cast<int>(cli["channels"].size()));
+    w.overview()->findChild<QComboBox*>(QStringLiteral("overviewUnit0"))->setCurrentIndex(0);
+    for (int row = 0; row < table->rowCount(); ++row) {
+        const auto& c = cli["channels"][static_cast<std::size_t>(row)];
+        EXPECT_EQ(table->item(row, 0)->text().toStdString(), c["name"].get<std::string>());
+        EXPECT_EQ(table->item(row, 2)->text().toULongLong(),
+                  c["stats"]["count"].get<unsigned long long>());
+        if (c["name"].get<std::string>().rfind("gyro", 0) == 0) {
+            EXPECT_LT(rel(table->item(row, 3)->text().toDouble(), c["stats"]["mean"].get<double>()),
+                      1e-5)
+                << c["name"];
+        }
+    }
+    if (!w.parameters()->data().sections.empty()) expect_table_matches_cli(w, cli);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SharedData, OpensSharedFile,
+    ::testing::Values(SharedFile{"vnymr-course-sample/imu_data.txt", "vectornav"},
+                      SharedFile{"serial-captures/ascii-only.bin", "vectornav"},
+                      SharedFile{"serial-captures/both-streams.bin", "vectornav"},
+                      SharedFile{"moving-raw/0513test.bin", "vectornav"},
+                      SharedFile{"raw-logs/dead_reckoning_circle.txt", "vectornav"},
+                      SharedFile{"csv-export/stationary_data_5min_0.csv", "csv"},
+                      SharedFile{"ros1-bag-custom-msg/nitin.bag", "ros1"},
+                      SharedFile{"ros1-bag-raw-string/imu.bag", "ros1"},
+                      SharedFile{"ros2-sqlite/Adrian_stationary_0.db3", "ros2"},
+                      SharedFile{"ros2-mcap/11sec_motion_0.mcap", "mcap"},
+                      SharedFile{"matlab/stationary_imu_data.mat", "mat"}),
+    [](const ::testing::TestParamInfo<SharedFile>& p) {
+        std::string n = p.param.path;
+        for (char& ch : n)
+            if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+        return n;
+    });
+
+TEST(SessionAnalysis, SelectedRangeIsWhatTheAllanAndTableUse) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(file, "matlab/stationary_imu_data.mat");
+    MainWindow w(nullptr, analysis_only());
+    w.show();
+    ASSERT_TRUE(open_and_analyse(w, file.string()));
+    // Cut the bumps near 4.2 s and 227-229 s out of the stationary record.
+    w.overview()->setSelection(230.0, 1140.0);
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] {
+            const auto r = w.document()->report();
+            return !w.document()->busy() && r && std::abs(r->t_begin - 230.0) < 0.05;
+        },
+        60000))
+        << w.statusText().toStdString();
+    const auto r = w.document()->report();
+    EXPECT_NEAR(r->t_end, 1140.0, 0.05);
+    auto* plot = w.allan()->plot();
+    EXPECT_EQ(plot->curveCount(), 3);  // gyro x, y, z overlaid
+    EXPECT_GT(plot->errorBarCount(), 30);
+    EXPECT_GE(plot->asymptoteCount(), 3);  // at least N and B of every axis ... resolved somewhere
+    EXPECT_TRUE(plot->pointText(0, 0).contains(QStringLiteral("tau")));
+    const auto cli = cli_analyze({file.string(), "--datasheet", "VN-100", "--range", "230:1140"});
+    EXPECT_EQ(cli["channels"][0]["stats"]["count"].get<std::size_t>(), r->samples);
+    expect_table_matches_cli(w, cli);
+    // The datasheet marks: every gyro N cell was compared with the VN-100 figure.
+    const auto& data = w.parameters()->data();
+    ASSERT_FALSE(data.sections.empty());
+    EXPECT_EQ(data.datasheet, "VN-100");
+    for (const auto& row : data.sections.front().rows)
+        if (row.key == "N") {
+            EXPECT_FALSE(row.spec.empty());
+            for (const auto& c : row.cells)
+                EXPECT_FALSE(c.verdict.empty());
+        }
+    // A unit picked by the user converts the shown values (deg/sqrt(h) = rad/s/sqrt(Hz) * 60 *
+    // 180/pi).
+    const double si = data.sections.front().rows[1].cells[0].value;
+    w.parameters()->setUnit("gyro", "N", "deg/sqrt(h)");
+    EXPECT_NEAR(w.parameters()->data().sections.front().rows[1].cells[0].value,
+                si * 60.0 * 180.0 / M_PI, 1e-9 * si * 3437.0);
+    auto* table = w.parameters()->table("gyro");
+    ASSERT_NE(table, nullptr);
+    EXPECT_TRUE(table->item(1, 2)->text().contains(QStringLiteral("within")) ||
+                table->item(1, 2)->text().contains(QStringLiteral("outside")) ||
+                table->item(1, 2)->text().contains(QStringLiteral("marginal")));
+}
+
+TEST(SessionAnalysis, EstimatorChangeRerunsAndCancelStopsTheWorker) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(file, "matlab/stationary_imu_data.mat");
+    MainWindow w(nullptr, analysis_only());
+    w.show();
+    ASSERT_TRUE(open_and_analyse(w, file.string()));
+    auto* est = w.allan()->findChild<QComboBox*>(QStringLiteral("allanEstimator"));
+    est->setCurrentText(QStringLiteral("mdev"));
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] {
+            const auto r = w.document()->report();
+            return !w.document()->busy() && r &&
+                   r->channels.front().allan.estimator == imuwb::analysis::Estimator::MDEV;
+        },
+        60000));
+    // Run with the densest grid, then cancel before the worker can finish.
+    w.allan()->findChild<QComboBox*>(QStringLiteral("allanGrid"))->setCurrentIndex(2);
+    w.runAnalysisNow();
+    ASSERT_TRUE(w.document()->analyzing());
+    w.document()->cancel();
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return !w.document()->busy(); }, 30000));
+    EXPECT_TRUE(w.statusText().contains(QStringLiteral("cancelled")))
+        << w.statusText().toStdString();
+    // The previous report is still shown: nothing half-computed replaced it.
+    EXPECT_EQ(w.document()->report()->channels.front().allan.estimator,
+              imuwb::analysis::Estimator::MDEV);
+}
+
+TEST(SessionAnalysis, BadFileGivesAClearMessageAndKeepsTheWindowUsable) {
+    imuwb::test::ui_app();
+    const auto dir = imuwb::test::scratch_dir("ui_bad_file");
+    const auto bad = dir / "broken.bag";
+    {
+        std::ofstream out(bad, std::ios::binary);
+        out << "#ROSBAG V2.0\n" << std::string(40, '\x07');
+    }
+    MainWindow w(nullptr, analysis_only());
+    w.openFile(QString::fromStdString(bad.string()));
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return !w.document()->busy(); }, 30000));
+    EXPECT_FALSE(w.document()->session());
+    EXPECT_TRUE(w.statusText().contains(QStringLiteral("broken.bag")))
+        << w.statusText().toStdString();
+}
+
+}  // namespace

@@ -1,0 +1,131 @@
+// The workstation's pure parts: the display decimator keeps every extreme, the display units are
+// the core's conversions, and the table writers write what the table holds.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "decimator.hpp"
+#include "display_units.hpp"
+#include "table_export.hpp"
+
+namespace {
+
+using imuwb::ui::Decimator;
+
+TEST(Decimator, KeepsASingleSpikeAmongAMillionSamples) {
+    const std::size_t n = 1'000'000;
+    std::vector<double> t(n), y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        t[i] = static_cast<double>(i) * 0.005;
+        y[i] = std::sin(static_cast<double>(i) * 1e-3);
+    }
+    y[500'123] = 25.0;   // one-sample spike up
+    y[777'777] = -30.0;  // and down
+    Decimator d(t, y);
+    const auto pts = d.points(t.front(), t.back(), 800);
+    EXPECT_LE(pts.size(), 4 * 800 + 2);
+    EXPECT_GT(pts.size(), 800);
+    double hi = -1e9, lo = 1e9;
+    for (const auto& p : pts) {
+        hi = std::max(hi, p.y());
+        lo = std::min(lo, p.y());
+    }
+    EXPECT_EQ(hi, 25.0);
+    EXPECT_EQ(lo, -30.0);
+    // Points are in time order, so the line is drawn left to right.
+    for (qsizetype i = 1; i < pts.size(); ++i)
+        ASSERT_LE(pts[i - 1].x(), pts[i].x());
+    double a = 0, b = 0;
+    ASSERT_TRUE(d.range(2000.0, 2600.0, a, b));
+    EXPECT_EQ(b, 25.0);
+    ASSERT_TRUE(d.range(3000.0, 4000.0, a, b));
+    EXPECT_EQ(a, -30.0);
+}
+
+TEST(Decimator, ZoomedInShowsEverySampleAndReachesTheEdges) {
+    std::vector<double> t(10000), y(10000);
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        t[i] = static_cast<double>(i);
+        y[i] = static_cast<double>(i % 7);
+    }
+    Decimator d(t, y);
+    const auto pts = d.points(100.0, 200.0, 1000, 2.0);
+    ASSERT_EQ(pts.size(), 103);  // 101 inside plus one each side
+    EXPECT_EQ(pts.front().x(), 99.0);
+    EXPECT_EQ(pts.back().x(), 201.0);
+    EXPECT_EQ(pts[1].y(), 2.0 * (100 % 7));
+}
+
+TEST(Decimator, MissingSamplesAreSkippedNotDrawnAsZero) {
+    std::vector<double> t(5000), y(5000, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < t.size(); ++i)
+        t[i] = static_cast<double>(i);
+    y[1234] = 5.0;
+    Decimator d(t, y);
+    const auto pts = d.points(0, 4999, 100);
+    ASSERT_EQ(pts.size(), 1);
+    EXPECT_EQ(pts[0].y(), 5.0);
+    const auto buf = imuwb::ui::decimate_buffer(t, y, 0, 4999, 100);
+    ASSERT_EQ(buf.size(), 1);
+}
+
+TEST(DisplayUnits, FactorsComeFromTheCoreUnits) {
+    using imuwb::ui::Group;
+    EXPECT_DOUBLE_EQ(imuwb::ui::si_to(Group::Gyro, QStringLiteral("deg/s")), 180.0 / M_PI);
+    EXPECT_DOUBLE_EQ(imuwb::ui::si_to(Group::Accel, QStringLiteral("g")), 1.0 / 9.80665);
+    EXPECT_DOUBLE_EQ(imuwb::ui::si_to(Group::Mag, QStringLiteral("Gauss")), 1e4);
+    EXPECT_DOUBLE_EQ(imuwb::ui::si_to(Group::Attitude, QStringLiteral("deg")), 180.0 / M_PI);
+    for (auto g : imuwb::ui::kGroups)
+        for (const auto& u : imuwb::ui::group_units(g))
+            EXPECT_GT(imuwb::ui::si_to(g, u), 0.0) << u.toStdString();
+}
+
+TEST(TableExport, WritesEveryCellInEachFormat) {
+    imuwb::ui::ParameterTableData t;
+    t.source = "run_1.bag";
+    t.datasheet = "VN-100";
+    imuwb::ui::ParameterSection s;
+    s.sensor = "gyro";
+    imuwb::ui::ParameterRow r;
+    r.key = "N";
+    r.label = "N (random walk)";
+    r.unit = "deg/sqrt(h)";
+    r.channels = {"gyro_x", "gyro_y"};
+    imuwb::ui::ParameterCell a;
+    a.resolved = true;
+    a.value = 0.2123456789;
+    a.uncertainty = 0.01;
+    a.method = "fit";
+    a.verdict = "within";
+    a.ratio = 0.5;
+    imuwb::ui::ParameterCell b;
+    b.reason = "too short";
+    r.cells = {a, b};
+    r.spec = "0.21 (typ)";
+    s.rows.push_back(r);
+    t.sections.push_back(s);
+    using F = imuwb::ui::TableFormat;
+    const auto csv = imuwb::ui::format_table(t, F::Csv);
+    EXPECT_NE(
+        csv.find("gyro,N,deg/sqrt(h),gyro_x,0.2123456789,0.01,fit,true,within,0.5,0.21 (typ)"),
+        std::string::npos)
+        << csv;
+    EXPECT_NE(csv.find("gyro,N,deg/sqrt(h),gyro_y,,,,false,,,0.21 (typ)"), std::string::npos)
+        << csv;
+    const auto md = imuwb::ui::format_table(t, F::Markdown);
+    EXPECT_NE(md.find("| N (random walk) | deg/sqrt(h) | 0.2123 ± 0.01 [within] | unresolved |"),
+              std::string::npos)
+        << md;
+    const auto tex = imuwb::ui::format_table(t, F::Latex);
+    EXPECT_NE(tex.find("gyro\\_x & gyro\\_y"), std::string::npos) << tex;
+    const auto js = imuwb::ui::format_table(t, F::Json);
+    EXPECT_NE(js.find("\"too short\""), std::string::npos);
+    F f;
+    EXPECT_TRUE(imuwb::ui::table_format_from_extension("a/b.tex", f));
+    EXPECT_EQ(f, F::Latex);
+    EXPECT_FALSE(imuwb::ui::table_format_from_extension("a/b.docx", f));
+}
+
+}  // namespace

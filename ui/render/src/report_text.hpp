@@ -1,0 +1,30 @@
+#pragma once
+// Shared wording of the report: sensor groups, term names, customary units.
+#include <string>
+#include <vector>
+
+#include <QString>
+
+#include "imuwb/noise/noise_params.hpp"
+#include "imuwb/pipeline/analyze.hpp"
+
+namespace imuwb::render::detail {
+
+// "gyro", "accel", "mag" (the prefix of the channel name before '_'), or the whole name.
+std::string sensor_of(const std::string& channel);
+// Sensors in first-seen order, each with its channels.
+struct SensorGroup {
+    std::string sensor;
+    std::vector<const pipeline::ChannelAnalysis*> channels;
+};
+std::vector<SensorGroup> sensor_groups(const pipeline::AnalysisReport& r);
+
+// "angle random walk", "velocity random walk", "bias instability", "rate random walk", ...
+QString term_name(noise::Term t, noise::SensorQuantity q);
+// The unit people read the term in beside SI (deg/sqrt(h), deg/h, mg, ...), or nullptr.
+const char* customary_unit(noise::SensorQuantity q, noise::Term t);
+// "0.1234 deg/sqrt(h)" or empty when there is no customary unit.
+QString customary(double si_value, const std::string& si_unit, noise::SensorQuantity q,
+                  noise::Term t);
+
+}  // namespace imuwb::render::detail

@@ -1,0 +1,247 @@
+#include "allan_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QChart>
+#include <QLegend>
+#include <QLegendMarker>
+#include <QLineSeries>
+#include <QPainter>
+#include <QToolTip>
+
+#include "imuwb/noise/units.hpp"
+
+namespace imuwb::ui {
+
+namespace {
+
+const QColor kAxisColours[] = {QColor(31, 119, 180),  QColor(44, 160, 44),  QColor(214, 39, 40),
+                               QColor(148, 103, 189), QColor(255, 127, 14), QColor(23, 190, 207)};
+
+QString num(double v, int d = 4) {
+    return QString::fromStdString(noise::format_number(v, d));
+}
+
+// The fitted value of a term: the weighted fit when resolved, else the slope read-off.
+const noise::TermEstimate* best(const noise::NoiseParams& n, noise::Term t) {
+    if (n.fit[t].resolved) return &n.fit[t];
+    if (n.slope[t].resolved) return &n.slope[t];
+    return nullptr;
+}
+
+}  // namespace
+
+AllanPlot::AllanPlot(QWidget* parent) : PlotView(parent) {
+    setHorizontalOnly(false);
+    setRubberBand(QChartView::RectangleRubberBand);
+    auto* c = new QChart;
+    c->setMargins(QMargins(4, 4, 4, 4));
+    x_ = new QLogValueAxis;
+    x_->setBase(10);
+    x_->setTitleText(tr("tau (s)"));
+    x_->setLabelFormat(QStringLiteral("%g"));
+    x_->setMinorTickCount(8);
+    y_ = new QLogValueAxis;
+    y_->setBase(10);
+    y_->setLabelFormat(QStringLiteral("%.1e"));
+    y_->setMinorTickCount(8);
+    c->addAxis(x_, Qt::AlignBottom);
+    c->addAxis(y_, Qt::AlignLeft);
+    c->legend()->setAlignment(Qt::AlignRight);
+    setChart(c);
+    setMinimumSize(400, 300);
+    connect(this, &PlotView::resetRequested, this, [this] {
+        setChannels(
+            report_,
+            [this] {
+                std::vector<const pipeline::ChannelAnalysis*> v;
+                for (const auto& cv : curves_)
+                    v.push_back(cv.channel);
+                return v;
+            }(),
+            unit_, scale_, chart()->title());
+    });
+}
+
+int AllanPlot::errorBarCount() const {
+    int n = 0;
+    for (const auto& c : curves_)
+        for (const auto& p : c.channel->allan.points)
+            if (p.hi > p.lo && p.lo > 0) ++n;
+    return n;
+}
+
+QString AllanPlot::pointText(int c, int i) const {
+    if (c < 0 || c >= curveCount()) return {};
+    const auto& pts = curves_[static_cast<std::size_t>(c)].channel->allan.points;
+    if (i < 0 || static_cast<std::size_t>(i) >= pts.size()) return {};
+    const auto& p = pts[static_cast<std::size_t>(i)];
+    return tr("%1\ntau %2 s (m = %3)\ndeviation %4 %5\ninterval [%6, %7] %5\nn = %8, edf %9")
+        .arg(QString::fromStdString(curves_[static_cast<std::size_t>(c)].channel->name),
+             num(p.tau, 6), QString::number(p.m), num(p.dev * scale_, 5), unit_, num(p.lo * scale_),
+             num(p.hi * scale_), QString::number(p.n), num(p.edf, 3));
+}
+
+void AllanPlot::setChannels(std::shared_ptr<const pipeline::AnalysisReport> report,
+                            std::vector<const pipeline::ChannelAnalysis*> channels,
+                            const QString& unit, double scale, const QString& title) {
+    report_ = std::move(report);
+    chart()->removeAllSeries();
+    curves_.clear();
+    labels_.clear();
+    asymptotes_ = 0;
+    unit_ = unit;
+    scale_ = std::abs(scale);
+    chart()->setTitle(title);
+    y_->setTitleText(unit.isEmpty() ? tr("deviation") : tr("deviation (%1)").arg(unit));
+    double tlo = INFINITY, thi = -INFINITY, dlo = INFINITY, dhi = -INFINITY;
+    int k = 0;
+    for (const auto* ch : channels) {
+        if (!ch || ch->allan.points.empty()) continue;
+        Curve cv{ch, kAxisColours[k++ % 6], nullptr};
+        auto* line = new QLineSeries;
+        line->setName(QString::fromStdString(ch->name));
+        line->setPen(QPen(cv.colour, 1.8));
+        cv.points = new QScatterSeries;
+        cv.points->setMarkerSize(6);
+        cv.points->setColor(cv.colour);
+        cv.points->setBorderColor(cv.colour);
+        QList<QPointF> pts;
+        for (const auto& p : ch->allan.points) {
+            if (!(p.dev > 0) || !(p.tau > 0)) continue;
+            pts.append(QPointF(p.tau, p.dev * scale_));
+            tlo = std::min(tlo, p.tau);
+            thi = std::max(thi, p.tau);
+            dlo = std::min(dlo, (p.lo > 0 ? p.lo : p.dev) * scale_);
+            dhi = std::max(dhi, std::max(p.hi, p.dev) * scale_);
+        }
+        line->replace(pts);
+        cv.points->replace(pts);
+        chart()->addSeries(line);
+        chart()->addSeries(cv.points);
+        for (QAbstractSeries* s :
+             {static_cast<QAbstractSeries*>(line), static_cast<QAbstractSeries*>(cv.points)}) {
+            s->attachAxis(x_);
+            s->attachAxis(y_);
+        }
+        const int index = static_cast<int>(curves_.size());
+        connect(cv.points, &QScatterSeries::hovered, this,
+                [this, index, series = cv.points](const QPointF& at, bool state) {
+                    if (!state) {
+                        QToolTip::hideText();
+                        return;
+                    }
+                    const auto& list = series->points();
+                    int best_i = 0;
+                    double best_d = INFINITY;
+                    for (int i = 0; i < list.size(); ++i) {
+                        const double d = std::abs(std::log(list[i].x() / at.x()));
+                        if (d < best_d) {
+                            best_d = d;
+                            best_i = i;
+                        }
+                    }
+                    QToolTip::showText(QCursor::pos(), pointText(index, best_i), this);
+                });
+        for (auto* m : chart()->legend()->markers(cv.points))
+            m->setVisible(false);
+        curves_.push_back(cv);
+    }
+    for (const auto& cv : curves_)
+        addAsymptotes(cv, tlo, thi);
+    if (tlo < thi) {
+        x_->setRange(tlo / 1.5, thi * 1.5);
+        y_->setRange(dlo / 2, dhi * 2);
+    }
+}
+
+void AllanPlot::addAsymptotes(const Curve& c, double tau_lo, double tau_hi) {
+    if (!c.channel->noise || c.channel->noise->status != Status::Ok) return;
+    const auto& n = *c.channel->noise;
+    using noise::Term;
+    struct Def {
+        Term term;
+        double read_tau;                  // where sigma equals the parameter (or sigma_min)
+        double (*sigma)(double, double);  // sigma(tau) from the parameter value
+    };
+    const Def defs[] = {
+        {Term::Quantization, std::sqrt(3.0),
+         [](double v, double t) { return std::sqrt(3.0) * v / t; }},
+        {Term::RandomWalk, 1.0, [](double v, double t) { return v / std::sqrt(t); }},
+        {Term::BiasInstability, 0.0, [](double v, double) { return v * noise::kFlickerFloor; }},
+        {Term::RateRandomWalk, 3.0, [](double v, double t) { return v * std::sqrt(t / 3.0); }},
+        {Term::RateRamp, std::sqrt(2.0), [](double v, double t) { return v * t / std::sqrt(2.0); }},
+    };
+    auto* readoff = new QScatterSeries;
+    readoff->setName(tr("%1 read-off").arg(QString::fromStdString(c.channel->name)));
+    readoff->setMarkerShape(QScatterSeries::MarkerShapeRectangle);
+    readoff->setMarkerSize(9);
+    readoff->setColor(Qt::transparent);
+    readoff->setBorderColor(c.colour.darker(140));
+    QList<QPointF> marks;
+    const QString axis = QString::fromStdString(c.channel->name);
+    for (const Def& d : defs) {
+        const auto* e = best(n, d.term);
+        if (!e || !(e->value > 0)) continue;
+        QList<QPointF> pts;
+        const int steps = 24;
+        for (int i = 0; i <= steps; ++i) {
+            const double t = tau_lo * std::pow(tau_hi / tau_lo, i / static_cast<double>(steps));
+            pts.append(QPointF(t, d.sigma(e->value, t) * scale_));
+        }
+        auto* line = new QLineSeries;
+        line->setName(QStringLiteral("%1 %2 = %3 %4")
+                          .arg(QString::fromLatin1(noise::symbol(d.term)), axis, num(e->value, 3),
+                               QString::fromStdString(e->unit)));
+        QPen pen(c.colour.lighter(130), 1.2, Qt::DashLine);
+        line->setPen(pen);
+        line->replace(pts);
+        chart()->addSeries(line);
+        line->attachAxis(x_);
+        line->attachAxis(y_);
+        for (auto* m : chart()->legend()->markers(line))
+            m->setVisible(false);
+        ++asymptotes_;
+        const double rt = d.term == Term::BiasInstability ? n.tau_at_min : d.read_tau;
+        const double rs =
+            d.term == Term::BiasInstability ? n.sigma_min * scale_ : d.sigma(e->value, rt) * scale_;
+        if (rt >= tau_lo / 1.5 && rt <= tau_hi * 1.5) marks.append(QPointF(rt, rs));
+        labels_.push_back(
+            {QPointF(rt > 0 ? rt : tau_lo, rs),
+             QStringLiteral("%1 %2").arg(QString::fromLatin1(noise::symbol(d.term)), axis),
+             c.colour.darker(150)});
+    }
+    readoff->replace(marks);
+    chart()->addSeries(readoff);
+    readoff->attachAxis(x_);
+    readoff->attachAxis(y_);
+}
+
+void AllanPlot::paintOverlay(QPainter& painter) {
+    if (curves_.empty()) return;
+    const QRectF area = chart()->plotArea();
+    painter.setClipRect(area);
+    for (const auto& c : curves_) {
+        painter.setPen(QPen(c.colour, 1.0));
+        for (const auto& p : c.channel->allan.points) {
+            if (!(p.hi > p.lo) || !(p.lo > 0)) continue;
+            const QPointF a = chart()->mapToPosition(QPointF(p.tau, p.lo * scale_), c.points);
+            const QPointF b = chart()->mapToPosition(QPointF(p.tau, p.hi * scale_), c.points);
+            painter.drawLine(a, b);
+            painter.drawLine(QPointF(a.x() - 3, a.y()), QPointF(a.x() + 3, a.y()));
+            painter.drawLine(QPointF(b.x() - 3, b.y()), QPointF(b.x() + 3, b.y()));
+        }
+    }
+    QFont f = painter.font();
+    f.setPointSizeF(f.pointSizeF() * 0.85);
+    painter.setFont(f);
+    for (const auto& l : labels_) {
+        const QPointF at = chart()->mapToPosition(l.at, curves_.front().points);
+        if (!area.contains(at)) continue;
+        painter.setPen(l.colour);
+        painter.drawText(at + QPointF(6, -6), l.text);
+    }
+}
+
+}  // namespace imuwb::ui

@@ -1,0 +1,60 @@
+#pragma once
+// The Allan deviation on log-log axes (QLogValueAxis): one curve per axis with points, error bars
+// from the confidence intervals, the fitted noise asymptotes (Q, N, B, K, R where resolved)
+// dashed and labelled, and the read-off points marked. Hovering a point shows tau, deviation,
+// interval and n.
+#include <memory>
+#include <vector>
+
+#include <QLogValueAxis>
+#include <QScatterSeries>
+
+#include "imuwb/pipeline/analyze.hpp"
+#include "plot_view.hpp"
+
+namespace imuwb::ui {
+
+class AllanPlot : public PlotView {
+    Q_OBJECT
+  public:
+    explicit AllanPlot(QWidget* parent = nullptr);
+
+    // The channels to draw (their Allan results and noise parameters), values scaled by `scale`
+    // into `unit`.
+    // `report` owns the channels and is kept alive while they are shown.
+    void setChannels(std::shared_ptr<const pipeline::AnalysisReport> report,
+                     std::vector<const pipeline::ChannelAnalysis*> channels, const QString& unit,
+                     double scale, const QString& title);
+    int curveCount() const { return static_cast<int>(curves_.size()); }
+    int asymptoteCount() const { return asymptotes_; }
+    int errorBarCount() const;
+    // The hover text of point `i` of curve `c` (what the tooltip shows).
+    QString pointText(int c, int i) const;
+
+  protected:
+    void paintOverlay(QPainter& painter) override;
+
+  private:
+    struct Curve {
+        const pipeline::ChannelAnalysis* channel = nullptr;
+        QColor colour;
+        QScatterSeries* points = nullptr;
+    };
+    struct Label {
+        QPointF at;  // data coordinates
+        QString text;
+        QColor colour;
+    };
+    void addAsymptotes(const Curve& c, double tau_lo, double tau_hi);
+
+    std::shared_ptr<const pipeline::AnalysisReport> report_;
+    std::vector<Curve> curves_;
+    std::vector<Label> labels_;
+    QLogValueAxis* x_ = nullptr;
+    QLogValueAxis* y_ = nullptr;
+    QString unit_;
+    double scale_ = 1.0;
+    int asymptotes_ = 0;
+};
+
+}  // namespace imuwb::ui

@@ -1,0 +1,49 @@
+#pragma once
+// Display decimation of a long time series: for every pixel column of the visible time range the
+// first, minimum, maximum and last sample (in time order), so that spikes are never lost and a
+// line drawn through the points looks like the full-resolution trace. A min/max pyramid over
+// blocks of samples keeps each redraw O(pixels * block) instead of O(samples).
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include <QList>
+#include <QPointF>
+
+namespace imuwb::ui {
+
+class Decimator {
+  public:
+    static constexpr std::size_t kBlock = 256;
+
+    Decimator() = default;
+    // `time` ascending (seconds), `values` the same length (NaN where a sample is missing).
+    // Both must outlive the decimator (they are a loaded session's columns).
+    Decimator(std::span<const double> time, std::span<const double> values);
+
+    std::size_t size() const noexcept { return time_.size(); }
+    // Points for [t0, t1] over `pixels` columns (at most 4 per column, plus the samples just
+    // outside the range so that the line reaches the edges). `scale` multiplies every value
+    // (unit conversion for display).
+    QList<QPointF> points(double t0, double t1, int pixels, double scale = 1.0,
+                          bool extremes_only = false) const;
+    // Minimum and maximum finite value in [t0, t1]; false when there is none.
+    bool range(double t0, double t1, double& lo, double& hi) const;
+
+  private:
+    void min_max(std::size_t i0, std::size_t i1, double& lo, double& hi, std::size_t& ilo,
+                 std::size_t& ihi) const;
+
+    std::span<const double> time_, values_;
+    std::vector<double> block_min_, block_max_;
+    std::vector<std::size_t> block_imin_, block_imax_;
+};
+
+// The same per-column rule for a small in-memory buffer (the live view): decimates `y` sampled at
+// `t` into `pixels` columns over [t0, t1].
+// `extremes_only`: 2 points a column (min and max in time order) instead of 4.
+QList<QPointF> decimate_buffer(std::span<const double> t, std::span<const double> y, double t0,
+                               double t1, int pixels, double scale = 1.0,
+                               bool extremes_only = false);
+
+}  // namespace imuwb::ui

@@ -1,0 +1,244 @@
+#include "live_dashboard.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QChart>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QSplitter>
+#include <QVBoxLayout>
+
+#include "decimator.hpp"
+#include "imuwb/analysis/statistics.hpp"
+#include "imuwb/noise/units.hpp"
+
+namespace imuwb::ui {
+
+namespace {
+
+std::size_t first_channel(Group g) {
+    return static_cast<std::size_t>(g) * 3;
+}
+
+QString num(double v) {
+    return QString::fromStdString(noise::format_number(v, 5));
+}
+
+}  // namespace
+
+LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
+    auto* bar = new QHBoxLayout;
+    window_ = new QComboBox;
+    window_->setObjectName(QStringLiteral("liveWindow"));
+    for (double s : {10.0, 30.0, 60.0, 300.0, 600.0, 1800.0, 3600.0})
+        window_->addItem(s < 60 ? tr("%1 s").arg(s) : tr("%1 min").arg(s / 60), s);
+    pause_ = new QCheckBox(tr("&Pause"));
+    pause_->setObjectName(QStringLiteral("livePause"));
+    autoscale_ = new QCheckBox(tr("A&utoscale"));
+    autoscale_->setObjectName(QStringLiteral("liveAutoscale"));
+    autoscale_->setChecked(true);
+    bar->addWidget(new QLabel(tr("Window")));
+    bar->addWidget(window_);
+    bar->addWidget(pause_);
+    bar->addWidget(autoscale_);
+    bar->addStretch();
+
+    auto* grid = new QGridLayout;
+    int row = 0;
+    for (Group g : {Group::Accel, Group::Gyro, Group::Mag, Group::Attitude}) {
+        GroupPlot gp;
+        gp.view = new PlotView;
+        gp.view->setObjectName(QStringLiteral("livePlot%1").arg(static_cast<int>(g)));
+        auto* c = new QChart;
+        c->setTitle(group_title(g));
+        c->setMargins(QMargins(2, 2, 2, 2));
+        c->legend()->setAlignment(Qt::AlignRight);
+        gp.x = new QValueAxis;
+        gp.x->setTitleText(tr("time (s)"));
+        gp.y = new QValueAxis;
+        c->addAxis(gp.x, Qt::AlignBottom);
+        c->addAxis(gp.y, Qt::AlignLeft);
+        const auto names = group_channels(g);
+        for (int i = 0; i < 3; ++i) {
+            gp.series[i] = new QLineSeries;
+            gp.series[i]->setName(axis_label(names[static_cast<std::size_t>(i)]));
+            c->addSeries(gp.series[i]);
+            gp.series[i]->attachAxis(gp.x);
+            gp.series[i]->attachAxis(gp.y);
+        }
+        gp.view->setChart(c);
+        gp.view->setMinimumHeight(150);
+        gp.unit = new QComboBox;
+        gp.unit->setObjectName(QStringLiteral("liveUnit%1").arg(static_cast<int>(g)));
+        gp.unit->addItems(group_units(g));
+        if (g == Group::Gyro) gp.unit->setCurrentText(QStringLiteral("deg/s"));
+        if (g == Group::Mag) gp.unit->setCurrentText(QStringLiteral("Gauss"));
+        gp.unit->setCurrentIndex(std::max(0, gp.unit->currentIndex()));
+        gp.range = new QDoubleSpinBox;
+        gp.range->setObjectName(QStringLiteral("liveRange%1").arg(static_cast<int>(g)));
+        gp.range->setPrefix(QStringLiteral("± "));
+        gp.range->setDecimals(4);
+        gp.range->setRange(1e-4, 1e6);
+        gp.range->setValue(g == Group::Accel  ? 12
+                           : g == Group::Gyro ? 10
+                           : g == Group::Mag  ? 1
+                                              : 180);
+        gp.range->setToolTip(tr("Fixed range (when autoscale is off), in the chosen unit"));
+        auto* controls = new QVBoxLayout;
+        controls->addWidget(gp.unit);
+        controls->addWidget(gp.range);
+        controls->addStretch();
+        grid->addWidget(gp.view, row, 0);
+        grid->addLayout(controls, row, 1);
+        plots_[g] = gp;
+        ++row;
+    }
+    auto* plots_widget = new QWidget;
+    auto* pl = new QVBoxLayout(plots_widget);
+    pl->setContentsMargins(0, 0, 0, 0);
+    pl->addLayout(bar);
+    pl->addLayout(grid, 1);
+
+    auto* side = new QWidget;
+    auto* sl = new QVBoxLayout(side);
+    sl->setContentsMargins(0, 0, 0, 0);
+    hist_group_ = new QComboBox;
+    hist_group_->setObjectName(QStringLiteral("liveHistogramGroup"));
+    for (Group g : kGroups)
+        hist_group_->addItem(group_title(g), static_cast<int>(g));
+    sl->addWidget(hist_group_);
+    for (int i = 0; i < 3; ++i) {
+        hist_[i] = new HistogramPlot;
+        hist_[i]->setObjectName(QStringLiteral("liveHistogram%1").arg(i));
+        hist_[i]->setMinimumHeight(150);
+        sl->addWidget(hist_[i], 1);
+    }
+    table_ = new QTableWidget(static_cast<int>(LiveBuffer::kChannels), 6);
+    table_->setObjectName(QStringLiteral("liveStatistics"));
+    table_->setHorizontalHeaderLabels(
+        {tr("channel"), tr("unit"), tr("mean"), tr("std"), tr("min"), tr("max")});
+    table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    table_->verticalHeader()->hide();
+    sl->addWidget(table_, 1);
+
+    auto* split = new QSplitter(Qt::Horizontal);
+    split->addWidget(plots_widget);
+    split->addWidget(side);
+    split->setStretchFactor(0, 3);
+    split->setStretchFactor(1, 1);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(split);
+}
+
+double LiveDashboard::windowSeconds() const {
+    return window_->currentData().toDouble();
+}
+
+void LiveDashboard::setWindowSeconds(double s) {
+    const int i = window_->findData(s);
+    if (i >= 0) window_->setCurrentIndex(i);
+}
+
+bool LiveDashboard::paused() const {
+    return pause_->isChecked();
+}
+void LiveDashboard::setPaused(bool p) {
+    pause_->setChecked(p);
+}
+
+std::vector<PlotView*> LiveDashboard::plots() const {
+    std::vector<PlotView*> out;
+    for (const auto& [g, gp] : plots_)
+        out.push_back(gp.view);
+    for (auto* h : hist_)
+        out.push_back(h);
+    return out;
+}
+
+double LiveDashboard::scale(Group g) const {
+    return si_to(g, plots_.at(g).unit->currentText());
+}
+
+qsizetype LiveDashboard::render(const LiveBuffer& buffer) {
+    if (paused() || buffer.size() == 0) return 0;
+    const double t1 = std::max(buffer.latest(), 1e-3);
+    const double t0 = t1 - windowSeconds();
+    qsizetype drawn = 0;
+    for (auto& [g, gp] : plots_) {
+        const double k = scale(g);
+        const int pixels = std::max(50, static_cast<int>(gp.view->chart()->plotArea().width()));
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i < 3; ++i) {
+            QList<QPointF> pts = decimate_buffer(
+                buffer.time(), buffer.channel(first_channel(g) + static_cast<std::size_t>(i)), t0,
+                t1, pixels, k, true);
+            for (const QPointF& p : pts) {
+                lo = std::min(lo, p.y());
+                hi = std::max(hi, p.y());
+            }
+            drawn += pts.size();
+            gp.series[i]->replace(pts);
+        }
+        gp.x->setRange(std::max(0.0, t0), std::max(t1, windowSeconds()));
+        if (autoscale_->isChecked()) {
+            if (lo <= hi) {
+                const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(std::abs(hi) * 0.01, 1e-9);
+                gp.y->setRange(lo - pad, hi + pad);
+            }
+        } else {
+            gp.y->setRange(-gp.range->value(), gp.range->value());
+        }
+    }
+    return drawn;
+}
+
+void LiveDashboard::updateStatistics(const LiveBuffer& buffer, int part) {
+    if (paused() || buffer.size() == 0) return;
+    const double t0 = buffer.latest() - windowSeconds();
+    analysis::StatsOptions so;
+    so.sorted = false;
+    if (part < 3) {
+        const Group g = static_cast<Group>(hist_group_->currentData().toInt());
+        const auto values = buffer.since(first_channel(g) + static_cast<std::size_t>(part), t0);
+        const auto st = analysis::compute_stats(values, so);
+        const QString unit = plots_.at(g).unit->currentText();
+        analysis::HistogramOptions ho;
+        ho.bins = 40;
+        if (st.count > 0)
+            hist_[part]->setHistogram(
+                QString::fromStdString(group_channels(g)[static_cast<std::size_t>(part)]),
+                analysis::make_histogram(values, ho), st, unit, scale(g));
+        else
+            hist_[part]->clear();
+        return;
+    }
+    int row = 0;
+    for (Group g : kGroups) {
+        const auto names = group_channels(g);
+        const QString unit = plots_.at(g).unit->currentText();
+        const double k = scale(g);
+        for (int i = 0; i < 3; ++i) {
+            const auto values = buffer.since(first_channel(g) + static_cast<std::size_t>(i), t0);
+            const auto st = analysis::compute_stats(values, so);
+            const QStringList cells = {QString::fromStdString(names[static_cast<std::size_t>(i)]),
+                                       unit,
+                                       num(st.mean * k),
+                                       num(st.stddev * k),
+                                       num(st.min * k),
+                                       num(st.max * k)};
+            for (int c = 0; c < cells.size(); ++c) {
+                auto* item = table_->item(row, c);
+                if (!item) table_->setItem(row, c, item = new QTableWidgetItem);
+                if (item->text() != cells[c]) item->setText(cells[c]);
+            }
+            ++row;
+        }
+    }
+}
+
+}  // namespace imuwb::ui

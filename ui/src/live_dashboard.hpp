@@ -1,0 +1,65 @@
+#pragma once
+// The live dashboard: accelerometer, gyro, magnetometer and attitude, each axis a time series
+// over the chosen window (10 s to 1 h), with pause, autoscale or a fixed range, selectable units,
+// decimated to the pixel width keeping extremes and redrawn on the display tick with one
+// replace() per series per frame; live histograms of one group's axes (mean, std, min, max, the
+// fitted normal curve) and a statistics table of every channel over the window.
+#include <map>
+#include <vector>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLineSeries>
+#include <QTableWidget>
+#include <QValueAxis>
+#include <QWidget>
+
+#include "display_units.hpp"
+#include "histogram_plot.hpp"
+#include "live_buffer.hpp"
+#include "plot_view.hpp"
+
+namespace imuwb::ui {
+
+class LiveDashboard : public QWidget {
+    Q_OBJECT
+  public:
+    explicit LiveDashboard(QWidget* parent = nullptr);
+
+    // Redraws the plots from `buffer` (nothing when paused); returns the points drawn.
+    qsizetype render(const LiveBuffer& buffer);
+    // Recomputes one part of the statistics (part 0..2: the histogram of that axis, 3: the table);
+    // the page spreads the parts over ticks so that no frame pays for all of them.
+    void updateStatistics(const LiveBuffer& buffer, int part);
+    static constexpr int kStatisticsParts = 4;
+
+    double windowSeconds() const;
+    void setWindowSeconds(double s);
+    bool paused() const;
+    void setPaused(bool p);
+    std::vector<PlotView*> plots() const;
+    QLineSeries* series(Group g, int axis) const { return plots_.at(g).series[axis]; }
+    QTableWidget* statsTable() const { return table_; }
+
+  private:
+    struct GroupPlot {
+        PlotView* view = nullptr;
+        QValueAxis* x = nullptr;
+        QValueAxis* y = nullptr;
+        QLineSeries* series[3] = {nullptr, nullptr, nullptr};
+        QComboBox* unit = nullptr;
+        QDoubleSpinBox* range = nullptr;
+    };
+    double scale(Group g) const;
+
+    std::map<Group, GroupPlot> plots_;
+    QComboBox* window_ = nullptr;
+    QCheckBox* pause_ = nullptr;
+    QCheckBox* autoscale_ = nullptr;
+    QComboBox* hist_group_ = nullptr;
+    HistogramPlot* hist_[3] = {nullptr, nullptr, nullptr};
+    QTableWidget* table_ = nullptr;
+};
+
+}  // namespace imuwb::ui

@@ -1,0 +1,271 @@
+#include "overview_view.hpp"
+
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QSplitter>
+#include <QVBoxLayout>
+
+#include "imuwb/noise/units.hpp"
+
+namespace imuwb::ui {
+
+namespace {
+QString num(double v, int digits = 6) {
+    return QString::fromStdString(noise::format_number(v, digits));
+}
+}  // namespace
+
+OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
+    auto* top = new QHBoxLayout;
+    for (Group g : kGroups) {
+        auto* combo = new QComboBox;
+        combo->setObjectName(QStringLiteral("overviewUnit%1").arg(static_cast<int>(g)));
+        combo->addItems(group_units(g));
+        connect(combo, &QComboBox::currentIndexChanged, this, [this] {
+            updateUnits();
+            updateHistogram();
+            updateTable();
+        });
+        units_[g] = combo;
+        top->addWidget(new QLabel(group_title(g)));
+        top->addWidget(combo);
+    }
+    top->addStretch();
+    from_ = new QDoubleSpinBox;
+    from_->setObjectName(QStringLiteral("selectionFrom"));
+    to_ = new QDoubleSpinBox;
+    to_->setObjectName(QStringLiteral("selectionTo"));
+    for (auto* s : {from_, to_}) {
+        s->setDecimals(3);
+        s->setSuffix(QStringLiteral(" s"));
+        s->setKeyboardTracking(false);
+        s->setRange(0, 0);
+        connect(s, &QDoubleSpinBox::valueChanged, this, [this] {
+            for (auto& [g, p] : plots_)
+                p->setSelection(from_->value(), to_->value());
+            emit selectionChanged();
+        });
+    }
+    auto* visible = new QPushButton(tr("Use &visible range"));
+    visible->setObjectName(QStringLiteral("useVisibleRange"));
+    connect(visible, &QPushButton::clicked, this, &OverviewView::selectVisibleRange);
+    auto* all = new QPushButton(tr("Whole record"));
+    all->setObjectName(QStringLiteral("selectAll"));
+    connect(all, &QPushButton::clicked, this, &OverviewView::selectAll);
+    top->addWidget(new QLabel(tr("Analyse from")));
+    top->addWidget(from_);
+    top->addWidget(new QLabel(tr("to")));
+    top->addWidget(to_);
+    top->addWidget(visible);
+    top->addWidget(all);
+
+    auto* plots = new QWidget;
+    auto* plots_layout = new QVBoxLayout(plots);
+    plots_layout->setContentsMargins(0, 0, 0, 0);
+    for (Group g : kGroups) {
+        auto* p = new TimeSeriesPlot(group_title(g));
+        p->setObjectName(QStringLiteral("overviewPlot%1").arg(static_cast<int>(g)));
+        connect(p, &TimeSeriesPlot::visibleRangeChanged, this, &OverviewView::syncRange);
+        plots_[g] = p;
+        plots_layout->addWidget(p);
+        p->hide();
+    }
+
+    auto* side = new QWidget;
+    auto* side_layout = new QVBoxLayout(side);
+    side_layout->setContentsMargins(0, 0, 0, 0);
+    hist_channel_ = new QComboBox;
+    hist_channel_->setObjectName(QStringLiteral("histogramChannel"));
+    connect(hist_channel_, &QComboBox::currentIndexChanged, this, &OverviewView::updateHistogram);
+    auto* form = new QFormLayout;
+    form->addRow(tr("Histogram of"), hist_channel_);
+    side_layout->addLayout(form);
+    hist_ = new HistogramPlot;
+    hist_->setObjectName(QStringLiteral("overviewHistogram"));
+    side_layout->addWidget(hist_, 2);
+    table_ = new QTableWidget;
+    table_->setObjectName(QStringLiteral("statisticsTable"));
+    table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    side_layout->addWidget(table_, 1);
+
+    auto* split = new QSplitter(Qt::Horizontal);
+    split->setObjectName(QStringLiteral("overviewSplitter"));
+    split->addWidget(plots);
+    split->addWidget(side);
+    split->setStretchFactor(0, 3);
+    split->setStretchFactor(1, 2);
+
+    auto* layout = new QVBoxLayout(this);
+    layout->addLayout(top);
+    layout->addWidget(split, 1);
+}
+
+Group OverviewView::groupOf(const std::string& channel) const {
+    for (Group g : kGroups)
+        for (const auto& c : group_channels(g))
+            if (c == channel) return g;
+    return Group::Gyro;
+}
+
+void OverviewView::setSession(std::shared_ptr<const session::Session> s) {
+    session_ = std::move(s);
+    report_.reset();
+    const double dur = session_ ? session_->duration_s() : 0.0;
+    for (auto* spin : {from_, to_}) {
+        QSignalBlocker block(spin);
+        spin->setRange(0, dur);
+    }
+    {
+        QSignalBlocker b1(from_), b2(to_);
+        from_->setValue(0);
+        to_->setValue(dur);
+    }
+    rebuildPlots();
+    hist_channel_->clear();
+    hist_->clear();
+    table_->clear();
+    table_->setRowCount(0);
+}
+
+void OverviewView::rebuildPlots() {
+    for (auto& [g, plot] : plots_) {
+        std::vector<TimeSeriesPlot::Trace> traces;
+        if (session_) {
+            for (const auto& name : group_channels(g))
+                if (const auto* c = session_->find(name))
+                    traces.push_back({axis_label(name), Decimator(session_->time_s, c->values)});
+        }
+        plot->setVisible(!traces.empty());
+        const double t0 = session_ && session_->size() ? session_->time_s.front() : 0.0;
+        const double t1 = session_ && session_->size() ? session_->time_s.back() : 1.0;
+        plot->setTraces(std::move(traces), t0, t1);
+        plot->setSelection(from_->value(), to_->value());
+    }
+    updateUnits();
+}
+
+void OverviewView::updateUnits() {
+    for (auto& [g, plot] : plots_) {
+        const QString u = units_[g]->currentText();
+        plot->setUnit(u, si_to(g, u));
+    }
+}
+
+TimeSeriesPlot* OverviewView::plot(Group g) const {
+    return plots_.at(g);
+}
+
+std::vector<PlotView*> OverviewView::plots() const {
+    std::vector<PlotView*> out;
+    for (const auto& [g, p] : plots_)
+        if (p->traceCount() > 0) out.push_back(p);
+    out.push_back(hist_);
+    return out;
+}
+
+void OverviewView::syncRange(double t0, double t1) {
+    if (syncing_) return;
+    syncing_ = true;
+    for (auto& [g, p] : plots_)
+        if (p != sender()) p->setVisibleRange(t0, t1);
+    syncing_ = false;
+}
+
+std::optional<double> OverviewView::selectionBegin() const {
+    if (!session_ || from_->value() <= 0.0) return std::nullopt;
+    return from_->value();
+}
+
+std::optional<double> OverviewView::selectionEnd() const {
+    if (!session_ || to_->value() >= to_->maximum()) return std::nullopt;
+    return to_->value();
+}
+
+void OverviewView::setSelection(double t0, double t1) {
+    {
+        QSignalBlocker b1(from_), b2(to_);
+        from_->setValue(t0);
+        to_->setValue(t1);
+    }
+    for (auto& [g, p] : plots_)
+        p->setSelection(from_->value(), to_->value());
+    emit selectionChanged();
+}
+
+void OverviewView::selectVisibleRange() {
+    for (auto& [g, p] : plots_)
+        if (p->traceCount() > 0) {
+            setSelection(p->visibleBegin(), p->visibleEnd());
+            return;
+        }
+}
+
+void OverviewView::selectAll() {
+    setSelection(0, to_->maximum());
+}
+
+void OverviewView::setReport(std::shared_ptr<const pipeline::AnalysisReport> r) {
+    report_ = std::move(r);
+    const QString keep = hist_channel_->currentText();
+    {
+        QSignalBlocker block(hist_channel_);
+        hist_channel_->clear();
+        if (report_)
+            for (const auto& c : report_->channels)
+                hist_channel_->addItem(QString::fromStdString(c.name));
+        const int i = hist_channel_->findText(keep);
+        hist_channel_->setCurrentIndex(i >= 0 ? i : 0);
+    }
+    updateHistogram();
+    updateTable();
+}
+
+void OverviewView::updateHistogram() {
+    if (!report_) return;
+    const auto* c = report_->find(hist_channel_->currentText().toStdString());
+    if (!c) {
+        hist_->clear();
+        return;
+    }
+    const Group g = groupOf(c->name);
+    const QString u = units_[g]->currentText();
+    hist_->setHistogram(QString::fromStdString(c->name), c->histogram, c->stats, u, si_to(g, u));
+}
+
+void OverviewView::updateTable() {
+    table_->clear();
+    if (!report_) return;
+    const QStringList cols = {
+        tr("channel"), tr("unit"), tr("count"),  tr("mean"),     tr("std"),
+        tr("min"),     tr("max"),  tr("median"), tr("skewness"), tr("excess kurtosis")};
+    table_->setColumnCount(static_cast<int>(cols.size()));
+    table_->setHorizontalHeaderLabels(cols);
+    table_->setRowCount(static_cast<int>(report_->channels.size()));
+    int row = 0;
+    for (const auto& c : report_->channels) {
+        const Group g = groupOf(c.name);
+        const bool known = c.quantity != session::Quantity::Other;
+        const QString u = known ? units_[g]->currentText() : QString::fromStdString(c.unit);
+        const double k = known ? si_to(g, u) : 1.0;
+        const auto& s = c.stats;
+        const QStringList cells = {QString::fromStdString(c.name),
+                                   u,
+                                   QString::number(s.count),
+                                   num(s.mean * k),
+                                   num(s.stddev * k),
+                                   num(s.min * k),
+                                   num(s.max * k),
+                                   num(s.median * k),
+                                   num(s.skewness, 4),
+                                   num(s.excess_kurtosis, 4)};
+        for (int col = 0; col < cells.size(); ++col)
+            table_->setItem(row, col, new QTableWidgetItem(cells[col]));
+        ++row;
+    }
+}
+
+}  // namespace imuwb::ui

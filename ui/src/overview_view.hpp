@@ -1,0 +1,62 @@
+#pragma once
+// The overview of a loaded session: every channel group's time series (zoom and pan, linked time
+// axes), the time range the analysis uses (spin boxes, "use visible range", "whole record"),
+// and the histogram and statistics table of the selection, from the analysis report.
+#include <map>
+#include <memory>
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QTableWidget>
+#include <QWidget>
+
+#include "display_units.hpp"
+#include "histogram_plot.hpp"
+#include "imuwb/pipeline/analyze.hpp"
+#include "time_series_plot.hpp"
+
+namespace imuwb::ui {
+
+class OverviewView : public QWidget {
+    Q_OBJECT
+  public:
+    explicit OverviewView(QWidget* parent = nullptr);
+
+    void setSession(std::shared_ptr<const session::Session> s);
+    void setReport(std::shared_ptr<const pipeline::AnalysisReport> r);
+    // The selection; unset bounds mean the whole record.
+    std::optional<double> selectionBegin() const;
+    std::optional<double> selectionEnd() const;
+    void setSelection(double t0, double t1);  // emits selectionChanged
+    void selectVisibleRange();
+    void selectAll();
+
+    TimeSeriesPlot* plot(Group g) const;
+    HistogramPlot* histogram() const { return hist_; }
+    QTableWidget* statsTable() const { return table_; }
+    std::vector<PlotView*> plots() const;
+
+  signals:
+    void selectionChanged();
+
+  private:
+    void rebuildPlots();
+    void updateUnits();
+    void updateHistogram();
+    void updateTable();
+    void syncRange(double t0, double t1);
+    Group groupOf(const std::string& channel) const;
+
+    std::shared_ptr<const session::Session> session_;
+    std::shared_ptr<const pipeline::AnalysisReport> report_;
+    std::map<Group, TimeSeriesPlot*> plots_;
+    std::map<Group, QComboBox*> units_;
+    QDoubleSpinBox* from_ = nullptr;
+    QDoubleSpinBox* to_ = nullptr;
+    QComboBox* hist_channel_ = nullptr;
+    HistogramPlot* hist_ = nullptr;
+    QTableWidget* table_ = nullptr;
+    bool syncing_ = false;
+};
+
+}  // namespace imuwb::ui

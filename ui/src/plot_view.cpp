@@ -1,0 +1,188 @@
+#include "plot_view.hpp"
+
+#include <QFileInfo>
+#include <QImage>
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPdfWriter>
+#include <QSvgGenerator>
+#include <QWheelEvent>
+
+namespace imuwb::ui {
+
+PlotView::PlotView(QWidget* parent) : QChartView(parent) {
+    setRenderHint(QPainter::Antialiasing);
+    setRubberBand(QChartView::HorizontalRubberBand);
+    setFocusPolicy(Qt::StrongFocus);
+}
+
+void PlotView::resetZoom() {
+    chart()->zoomReset();
+    emit resetRequested();
+}
+
+void PlotView::zoomBy(double factor) {
+    const QRectF area = chart()->plotArea();
+    QRectF r = area;
+    r.setWidth(area.width() / factor);
+    if (!horizontal_only_) r.setHeight(area.height() / factor);
+    r.moveCenter(area.center());
+    chart()->zoomIn(r);
+}
+
+void PlotView::panBy(double fraction) {
+    chart()->scroll(chart()->plotArea().width() * fraction, 0);
+}
+
+void PlotView::wheelEvent(QWheelEvent* event) {
+    const double steps = event->angleDelta().y() / 120.0;
+    if (steps == 0.0) return;
+    const QRectF area = chart()->plotArea();
+    const QPointF at = chart()->mapFromScene(mapToScene(event->position().toPoint()));
+    const double factor = steps > 0 ? 1.25 : 0.8;
+    QRectF r = area;
+    const double w = area.width() / factor;
+    r.setLeft(at.x() - (at.x() - area.left()) / factor);
+    r.setWidth(w);
+    if (!horizontal_only_) {
+        r.setTop(at.y() - (at.y() - area.top()) / factor);
+        r.setHeight(area.height() / factor);
+    }
+    chart()->zoomIn(r);
+    event->accept();
+}
+
+void PlotView::keyPressEvent(QKeyEvent* event) {
+    switch (event->key()) {
+        case Qt::Key_Plus:
+        case Qt::Key_Equal:
+            zoomBy(1.5);
+            break;
+        case Qt::Key_Minus:
+            zoomBy(1.0 / 1.5);
+            break;
+        case Qt::Key_Left:
+            panBy(-0.1);
+            break;
+        case Qt::Key_Right:
+            panBy(0.1);
+            break;
+        case Qt::Key_Up:
+            if (!horizontal_only_) chart()->scroll(0, chart()->plotArea().height() * 0.1);
+            break;
+        case Qt::Key_Down:
+            if (!horizontal_only_) chart()->scroll(0, -chart()->plotArea().height() * 0.1);
+            break;
+        case Qt::Key_Home:
+        case Qt::Key_0:
+            resetZoom();
+            break;
+        default:
+            QChartView::keyPressEvent(event);
+            return;
+    }
+    event->accept();
+}
+
+void PlotView::mousePressEvent(QMouseEvent* event) {
+    // Middle button, or Ctrl + left, pans; the left button draws the zoom rubber band.
+    if (event->button() == Qt::MiddleButton ||
+        (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ControlModifier))) {
+        panning_ = true;
+        last_pos_ = event->pos();
+        event->accept();
+        return;
+    }
+    if (event->button() == Qt::RightButton) {
+        resetZoom();
+        event->accept();
+        return;
+    }
+    QChartView::mousePressEvent(event);
+}
+
+void PlotView::mouseMoveEvent(QMouseEvent* event) {
+    if (panning_) {
+        const QPoint d = event->pos() - last_pos_;
+        last_pos_ = event->pos();
+        chart()->scroll(-d.x(), horizontal_only_ ? 0 : d.y());
+        event->accept();
+        return;
+    }
+    QChartView::mouseMoveEvent(event);
+}
+
+void PlotView::mouseReleaseEvent(QMouseEvent* event) {
+    if (panning_) {
+        panning_ = false;
+        event->accept();
+        return;
+    }
+    if (event->button() == Qt::RightButton) {  // QChartView would zoom out; we reset instead
+        event->accept();
+        return;
+    }
+    QChartView::mouseReleaseEvent(event);
+}
+
+void PlotView::drawForeground(QPainter* painter, const QRectF& rect) {
+    QChartView::drawForeground(painter, rect);
+    painter->save();
+    paintOverlay(*painter);
+    painter->restore();
+}
+
+QString save_png(QChartView& view, const QString& path, QSize size) {
+    if (!size.isValid() || size.isEmpty()) size = view.size() * 2;
+    QImage image(size, QImage::Format_ARGB32);
+    image.fill(view.palette().color(QPalette::Window));
+    {
+        QPainter p(&image);
+        p.setRenderHint(QPainter::Antialiasing);
+        view.render(&p, QRectF(QPointF(0, 0), QSizeF(size)), view.viewport()->rect());
+    }
+    if (!image.save(path, "PNG")) return QObject::tr("%1: could not write the PNG file").arg(path);
+    return {};
+}
+
+QString save_svg(QChartView& view, const QString& path) {
+    QSvgGenerator svg;
+    svg.setFileName(path);
+    svg.setSize(view.size());
+    svg.setViewBox(QRect(QPoint(0, 0), view.size()));
+    svg.setTitle(view.chart()->title().isEmpty() ? QStringLiteral("IMU Workbench plot")
+                                                 : view.chart()->title());
+    svg.setDescription(QStringLiteral("IMU Workbench"));
+    QPainter p;
+    if (!p.begin(&svg)) return QObject::tr("%1: could not write the SVG file").arg(path);
+    view.render(&p, QRectF(QPointF(0, 0), QSizeF(view.size())), view.viewport()->rect());
+    p.end();
+    return QFileInfo(path).size() > 0 ? QString()
+                                      : QObject::tr("%1: the SVG file is empty").arg(path);
+}
+
+QString save_pdf(QChartView& view, const QString& path) {
+    QPdfWriter pdf(path);
+    pdf.setPageSize(QPageSize(QSizeF(view.width(), view.height()), QPageSize::Point));
+    pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
+    pdf.setResolution(72);
+    pdf.setTitle(view.chart()->title());
+    pdf.setCreator(QStringLiteral("IMU Workbench"));
+    QPainter p;
+    if (!p.begin(&pdf)) return QObject::tr("%1: could not write the PDF file").arg(path);
+    view.render(&p, QRectF(QPointF(0, 0), QSizeF(view.size())), view.viewport()->rect());
+    p.end();
+    return QFileInfo(path).size() > 0 ? QString()
+                                      : QObject::tr("%1: the PDF file is empty").arg(path);
+}
+
+QString save_plot(QChartView& view, const QString& path, QSize png_size) {
+    const QString ext = QFileInfo(path).suffix().toLower();
+    if (ext == QLatin1String("png")) return save_png(view, path, png_size);
+    if (ext == QLatin1String("svg")) return save_svg(view, path);
+    if (ext == QLatin1String("pdf")) return save_pdf(view, path);
+    return QObject::tr("%1: unknown plot format '%2' (expected .png, .svg or .pdf)").arg(path, ext);
+}
+
+}  // namespace imuwb::ui

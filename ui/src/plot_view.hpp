@@ -1,0 +1,49 @@
+#pragma once
+// The base of every plot: a QChartView with zoom and pan (rubber band, wheel, keyboard), an
+// overlay hook painted in the foreground (error bars, labels) that is part of every export, and
+// PNG / SVG / PDF export of exactly what is shown.
+#include <QChartView>
+#include <QString>
+
+namespace imuwb::ui {
+
+class PlotView : public QChartView {
+    Q_OBJECT
+  public:
+    explicit PlotView(QWidget* parent = nullptr);
+
+    // Zoom/pan on the horizontal axis only (time series) or on both (log-log plots).
+    void setHorizontalOnly(bool on) { horizontal_only_ = on; }
+    // Back to the full range (the owner decides what that is: resetRequested()).
+    void resetZoom();
+    void zoomBy(double factor);   // > 1 zooms in, around the centre
+    void panBy(double fraction);  // of the visible width, positive to the right
+
+  signals:
+    void resetRequested();
+
+  protected:
+    void wheelEvent(QWheelEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void drawForeground(QPainter* painter, const QRectF& rect) override;
+    // Drawn on top of the chart in scene coordinates (chart()->mapToPosition works).
+    virtual void paintOverlay(QPainter& /*painter*/) {}
+
+  private:
+    bool horizontal_only_ = true;
+    bool panning_ = false;
+    QPoint last_pos_;
+};
+
+// Exports of a plot as shown. Each returns an empty string on success, else a message naming the
+// file. PNG: `size` pixels (the view is rendered scaled to it).
+QString save_png(QChartView& view, const QString& path, QSize size);
+QString save_svg(QChartView& view, const QString& path);
+QString save_pdf(QChartView& view, const QString& path);
+// By extension: .png (at 2x the view size unless `png_size` is valid), .svg, .pdf.
+QString save_plot(QChartView& view, const QString& path, QSize png_size = {});
+
+}  // namespace imuwb::ui

@@ -1,0 +1,127 @@
+#include "session_document.hpp"
+
+#include <QtConcurrent>
+
+namespace imuwb::ui {
+
+SessionDocument::SessionDocument(QObject* parent) : QObject(parent) {
+    connect(&load_watcher_, &QFutureWatcherBase::finished, this, &SessionDocument::onLoadFinished);
+    connect(&analysis_watcher_, &QFutureWatcherBase::finished, this,
+            &SessionDocument::onAnalysisFinished);
+    poll_.setInterval(100);
+    connect(&poll_, &QTimer::timeout, this, [this] { emit progressChanged(progress_.load()); });
+}
+
+SessionDocument::~SessionDocument() {
+    cancelAndWait();
+}
+
+ProgressFn SessionDocument::progressFn() {
+    auto flag = cancel_;
+    return [this, flag](double f) {
+        progress_.store(f);
+        return !flag->load();
+    };
+}
+
+void SessionDocument::open(const QString& path, io::OpenOptions options) {
+    pending_.reset();
+    cancelAndWait();
+    cancel_ = std::make_shared<std::atomic<bool>>(false);
+    progress_.store(0.0);
+    loading_path_ = path;
+    options.progress = progressFn();
+    const std::string p = path.toStdString();
+    load_active_ = true;
+    analysis_active_ = false;
+    load_watcher_.setFuture(
+        QtConcurrent::run([p, options] { return io::open_session(p, options); }));
+    poll_.start();
+    emit loadStarted(path);
+    emit busyChanged(true);
+}
+
+void SessionDocument::analyze(const pipeline::AnalyzeOptions& options) {
+    if (!session_) return;
+    pending_ = options;
+    if (loading()) return;  // runs when the session has loaded
+    if (analyzing()) {
+        cancel_->store(true);  // onAnalysisFinished starts the pending one
+        return;
+    }
+    startAnalysis();
+}
+
+void SessionDocument::startAnalysis() {
+    if (!pending_ || !session_) return;
+    last_options_ = *pending_;
+    pending_.reset();
+    cancel_ = std::make_shared<std::atomic<bool>>(false);
+    progress_.store(0.0);
+    auto s = session_;
+    auto opt = last_options_;
+    auto progress = progressFn();
+    analysis_active_ = true;
+    analysis_watcher_.setFuture(
+        QtConcurrent::run([s, opt, progress] { return pipeline::analyze(*s, opt, progress); }));
+    poll_.start();
+    emit analysisStarted();
+    emit busyChanged(true);
+}
+
+void SessionDocument::cancel() {
+    pending_.reset();
+    cancel_->store(true);
+}
+
+void SessionDocument::cancelAndWait() {
+    pending_.reset();
+    cancel_->store(true);
+    // (A watcher whose result was taken holds an invalid future: only wait for running work.)
+    if (load_watcher_.isRunning()) load_watcher_.waitForFinished();
+    if (analysis_watcher_.isRunning()) analysis_watcher_.waitForFinished();
+}
+
+void SessionDocument::onLoadFinished() {
+    poll_.stop();
+    load_active_ = false;
+    if (load_watcher_.future().resultCount() == 0) return;
+    session::LoadResult r = load_watcher_.future().takeResult();
+    const bool cancelled = cancel_->load();
+    emit busyChanged(busy());
+    if (!r.ok()) {
+        emit loadFailed(cancelled ? tr("Loading %1 was cancelled.").arg(loading_path_)
+                                  : QString::fromStdString(r.message));
+        return;
+    }
+    session_ = std::make_shared<const session::Session>(std::move(r.session));
+    report_.reset();
+    path_ = loading_path_;
+    emit loaded();
+    startAnalysis();
+}
+
+void SessionDocument::onAnalysisFinished() {
+    poll_.stop();
+    analysis_active_ = false;
+    if (analysis_watcher_.future().resultCount() == 0) return;
+    if (loading()) return;  // cancelled by open(): the new session's analysis follows the load
+    pipeline::AnalysisReport r = analysis_watcher_.future().takeResult();
+    if (pending_) {  // superseded: run the latest request
+        startAnalysis();
+        return;
+    }
+    emit busyChanged(busy());
+    if (cancel_->load()) {  // the user cancelled: a result that raced past it is discarded too
+        emit analysisFailed(tr("Analysis cancelled."));
+    } else if (r.status == Status::Ok) {
+        report_ = std::make_shared<const pipeline::AnalysisReport>(std::move(r));
+        emit analysisFinished();
+    } else if (r.status == Status::Cancelled) {
+        emit analysisFailed(tr("Analysis cancelled."));
+    } else {
+        emit analysisFailed(QString::fromStdString(r.message));
+    }
+}
+
+}  // namespace imuwb::ui

@@ -1,0 +1,60 @@
+#pragma once
+// A time-series plot of a loaded session: one line per channel, decimated to the plot width for
+// the visible range on every zoom or pan (one replace() per series), the y axis fitted to what is
+// visible, and the analysis selection drawn as a shaded band.
+#include <string>
+#include <vector>
+
+#include <QLineSeries>
+#include <QValueAxis>
+
+#include "decimator.hpp"
+#include "plot_view.hpp"
+
+namespace imuwb::ui {
+
+class TimeSeriesPlot : public PlotView {
+    Q_OBJECT
+  public:
+    explicit TimeSeriesPlot(const QString& title, QWidget* parent = nullptr);
+
+    struct Trace {
+        QString name;
+        Decimator data;
+    };
+    // Replaces every trace; the full range becomes [t0, t1].
+    void setTraces(std::vector<Trace> traces, double t0, double t1);
+    void setUnit(const QString& unit, double scale);
+    void setSelection(double t0, double t1);  // shaded band; t1 <= t0 hides it
+    void setVisibleRange(double t0, double t1);
+    double visibleBegin() const { return x_->min(); }
+    double visibleEnd() const { return x_->max(); }
+    double fullBegin() const { return full0_; }
+    double fullEnd() const { return full1_; }
+    // Re-decimates for the visible range (called on every axis change); returns the points drawn.
+    qsizetype refresh();
+    QLineSeries* series(int i) const { return series_.value(i); }
+    int traceCount() const { return static_cast<int>(traces_.size()); }
+
+  signals:
+    void visibleRangeChanged(double t0, double t1);
+
+  protected:
+    void paintOverlay(QPainter& painter) override;
+    void resizeEvent(QResizeEvent* event) override;
+
+  private:
+    void onRangeChanged(double t0, double t1);
+
+    QString title_;
+    std::vector<Trace> traces_;
+    QList<QLineSeries*> series_;
+    QValueAxis* x_ = nullptr;
+    QValueAxis* y_ = nullptr;
+    double full0_ = 0.0, full1_ = 1.0;
+    double sel0_ = 0.0, sel1_ = 0.0;
+    double scale_ = 1.0;
+    bool refreshing_ = false;
+};
+
+}  // namespace imuwb::ui
