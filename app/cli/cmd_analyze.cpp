@@ -33,41 +33,10 @@ const char* const kAnalyzeUsage =
 
 namespace {
 
-// Parameters in the units people read them in, beside SI.
-const char* customary_unit(noise::SensorQuantity q, noise::Term t) {
-    using noise::SensorQuantity;
-    using noise::Term;
-    if (q == SensorQuantity::AngularRate) {
-        switch (t) {
-            case Term::Quantization:
-                return "deg";
-            case Term::RandomWalk:
-                return "deg/sqrt(h)";
-            case Term::BiasInstability:
-                return "deg/h";
-            case Term::RateRandomWalk:
-                return "deg/h/sqrt(h)";
-            case Term::RateRamp:
-                return "deg/h^2";
-        }
-    }
-    if (q == SensorQuantity::SpecificForce) {
-        switch (t) {
-            case Term::RandomWalk:
-                return "m/s/sqrt(h)";
-            case Term::BiasInstability:
-                return "mg";
-            default:
-                return nullptr;
-        }
-    }
-    return nullptr;
-}
-
 std::string with_customary(const noise::TermEstimate& e, noise::SensorQuantity q) {
     if (!e.resolved) return "unresolved";
     std::string s = num(e.value, 4) + " +- " + num(e.uncertainty, 2) + " " + e.unit;
-    if (const char* u = customary_unit(q, e.term)) {
+    if (const char* u = noise::customary_unit(q, e.term)) {
         try {
             s += " (" + num(noise::convert(e.value, e.unit, u), 4) + " " + u + ")";
         } catch (const std::exception&) {

@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 #include <QGuiApplication>
 
+#include "five_hour_session.hpp"
 #include "imuwb/pipeline/analyze.hpp"
 #include "imuwb/render/report.hpp"
 
@@ -25,46 +26,7 @@ void ensure_app() {
 }
 
 const imuwb::session::Session& five_hour_session() {
-    static const auto s = [] {
-        using imuwb::session::Quantity;
-        constexpr double kRate = 40.0;
-        constexpr std::size_t kN = 5 * 3600 * 40;
-        imuwb::session::Session out;
-        out.source_path = "five_hours.imuwb";
-        out.rate_hz = kRate;
-        out.report.loader = "imuwb-session";
-        out.report.clock = "host-monotonic";
-        out.time_s.resize(kN);
-        for (std::size_t i = 0; i < kN; ++i)
-            out.time_s[i] = static_cast<double>(i) / kRate;
-        std::mt19937_64 rng(42);
-        struct Spec {
-            const char* name;
-            Quantity q;
-            double mean, sigma;
-        };
-        const Spec specs[] = {{"gyro_x", Quantity::AngularRate, 1e-4, 4e-4},
-                              {"gyro_y", Quantity::AngularRate, -2e-4, 4e-4},
-                              {"gyro_z", Quantity::AngularRate, 3e-4, 4e-4},
-                              {"accel_x", Quantity::SpecificForce, 0.1, 9e-3},
-                              {"accel_y", Quantity::SpecificForce, -0.2, 9e-3},
-                              {"accel_z", Quantity::SpecificForce, -9.8, 9e-3},
-                              {"mag_x", Quantity::MagneticField, 2e-5, 1e-7},
-                              {"mag_y", Quantity::MagneticField, -5e-6, 1e-7},
-                              {"mag_z", Quantity::MagneticField, 4e-5, 1e-7}};
-        for (const auto& sp : specs) {
-            imuwb::session::Channel c{sp.name, sp.q, imuwb::session::si_unit(sp.q), {}};
-            c.values.resize(kN);
-            std::normal_distribution<double> d(sp.mean, sp.sigma);
-            double walk = 0;
-            for (auto& v : c.values) {
-                walk += sp.sigma * 1e-3 * d(rng) / (std::abs(sp.mean) + sp.sigma);
-                v = d(rng) + walk;
-            }
-            out.channels.push_back(std::move(c));
-        }
-        return out;
-    }();
+    static const auto s = imuwb::bench::make_five_hour_session();
     return s;
 }
 

@@ -208,4 +208,42 @@ NoiseParams estimate_noise(const analysis::AllanResult& allan, SensorQuantity qu
     return r;
 }
 
+const char* customary_unit(SensorQuantity q, Term t) noexcept {
+    if (q == SensorQuantity::AngularRate) {
+        switch (t) {
+            case Term::Quantization:
+                return "deg";
+            case Term::RandomWalk:
+                return "deg/sqrt(h)";
+            case Term::BiasInstability:
+                return "deg/h";
+            case Term::RateRandomWalk:
+                return "deg/h/sqrt(h)";
+            case Term::RateRamp:
+                return "deg/h^2";
+        }
+    }
+    if (q == SensorQuantity::SpecificForce) {
+        switch (t) {
+            case Term::RandomWalk:
+                return "m/s/sqrt(h)";
+            case Term::BiasInstability:
+                return "mg";
+            default:
+                return nullptr;
+        }
+    }
+    if (q == SensorQuantity::MagneticField) {
+        switch (t) {
+            case Term::RandomWalk:
+                return "uGauss/sqrt(Hz)";
+            case Term::BiasInstability:
+                return "uGauss";
+            default:
+                return nullptr;
+        }
+    }
+    return nullptr;
+}
+
 }  // namespace imuwb::noise

@@ -49,49 +49,9 @@ QString term_name(noise::Term t, noise::SensorQuantity q) {
     return "?";
 }
 
-const char* customary_unit(noise::SensorQuantity q, noise::Term t) {
-    using noise::SensorQuantity;
-    using noise::Term;
-    if (q == SensorQuantity::AngularRate) {
-        switch (t) {
-            case Term::Quantization:
-                return "deg";
-            case Term::RandomWalk:
-                return "deg/sqrt(h)";
-            case Term::BiasInstability:
-                return "deg/h";
-            case Term::RateRandomWalk:
-                return "deg/h/sqrt(h)";
-            case Term::RateRamp:
-                return "deg/h^2";
-        }
-    }
-    if (q == SensorQuantity::SpecificForce) {
-        switch (t) {
-            case Term::RandomWalk:
-                return "m/s/sqrt(h)";
-            case Term::BiasInstability:
-                return "mg";
-            default:
-                return nullptr;
-        }
-    }
-    if (q == SensorQuantity::MagneticField) {
-        switch (t) {
-            case Term::RandomWalk:
-                return "uGauss/sqrt(Hz)";
-            case Term::BiasInstability:
-                return "uGauss";
-            default:
-                return nullptr;
-        }
-    }
-    return nullptr;
-}
-
 QString customary(double si_value, const std::string& si_unit, noise::SensorQuantity q,
                   noise::Term t) {
-    const char* u = customary_unit(q, t);
+    const char* u = noise::customary_unit(q, t);
     if (!u || si_unit.empty()) return {};
     try {
         return format_number(noise::convert(si_value, si_unit, u), 4) + " " + u;

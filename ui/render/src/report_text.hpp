@@ -21,8 +21,6 @@ std::vector<SensorGroup> sensor_groups(const pipeline::AnalysisReport& r);
 
 // "angle random walk", "velocity random walk", "bias instability", "rate random walk", ...
 QString term_name(noise::Term t, noise::SensorQuantity q);
-// The unit people read the term in beside SI (deg/sqrt(h), deg/h, mg, ...), or nullptr.
-const char* customary_unit(noise::SensorQuantity q, noise::Term t);
 // "0.1234 deg/sqrt(h)" or empty when there is no customary unit.
 QString customary(double si_value, const std::string& si_unit, noise::SensorQuantity q,
                   noise::Term t);

@@ -29,6 +29,11 @@ enum class SensorQuantity { AngularRate, SpecificForce, MagneticField };
 const char* to_string(SensorQuantity q) noexcept;
 
 enum class Term { Quantization = 0, RandomWalk, BiasInstability, RateRandomWalk, RateRamp };
+
+// The unit people quote a term in beside SI (gyro deg/sqrt(h) and deg/h, accel m/s/sqrt(h) and
+// mg, magnetometer uGauss), or nullptr when there is no customary one. noise::convert knows
+// them all. Shared by `imuwb analyze`, the report and the workstation.
+const char* customary_unit(SensorQuantity q, Term t) noexcept;
 inline constexpr std::size_t kTermCount = 5;
 const char* to_string(Term t) noexcept;  // "quantization", "random_walk", ...
 // "Q", "N", "B", "K", "R".
