@@ -26,6 +26,7 @@
 #include <QEventLoop>
 #include <QTimer>
 
+#include "../link/link_test_util.hpp"
 #include "imuwb/link/link.hpp"
 #include "imuwb/protocol/binary.hpp"
 #include "imuwb/session/reader.hpp"
@@ -35,27 +36,8 @@ namespace {
 
 using namespace imuwb;
 
-QCoreApplication& app() {
-    if (auto* a = QCoreApplication::instance()) return *a;
-    static int argc = 1;
-    static char name[] = "bench_link_soak";
-    static char* argv[] = {name, nullptr};
-    static QCoreApplication instance(argc, argv);
-    return instance;
-}
-
-bool waitUntil(const std::function<bool()>& done, int timeout_ms) {
-    if (done()) return true;
-    QEventLoop loop;
-    QTimer poll;
-    QObject::connect(&poll, &QTimer::timeout, &loop, [&] {
-        if (done()) loop.quit();
-    });
-    QTimer::singleShot(timeout_ms, &loop, &QEventLoop::quit);
-    poll.start(20);
-    loop.exec();
-    return done();
-}
+using imuwb::link::test::app;
+using imuwb::link::test::waitUntil;
 
 double envSeconds(const char* name, double fallback) {
     const char* v = std::getenv(name);
