@@ -1,5 +1,7 @@
 // compute_allan behaviour: errors, cancellation and progress, numerical stability with a large
 // bias, thread-count independence, white noise of known sigma, and the confidence wiring.
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -95,16 +97,23 @@ TEST(AllanCancel, CancelledRunReturnsPromptlyWithNoPoints) {
     AllanOptions o = plain();
     o.grid.kind = TauGrid::Kind::Dense;
     o.grid.extend_to_n2 = true;
-    using Clock = std::chrono::steady_clock;
-    const auto t0 = Clock::now();
+    // CPU time of the process (every thread), not wall time: a busy machine that deschedules the
+    // test must not make it fail (it did, once, while the whole suite ran beside other builds).
+    const auto cpu_s = [] {
+        rusage u{};
+        getrusage(RUSAGE_SELF, &u);
+        return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+               1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    };
+    const double t0 = cpu_s();
     const AllanResult full = compute_allan(y, o);
-    const double full_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double full_s = cpu_s() - t0;
     ASSERT_EQ(full.status, Status::Ok) << full.message;
 
     int calls = 0;
-    const auto t1 = Clock::now();
+    const double t1 = cpu_s();
     const AllanResult r = compute_allan(y, o, [&calls](double) { return ++calls < 2; });
-    const double cancel_s = std::chrono::duration<double>(Clock::now() - t1).count();
+    const double cancel_s = cpu_s() - t1;
     EXPECT_EQ(r.status, Status::Cancelled);
     EXPECT_FALSE(r.message.empty());
     EXPECT_TRUE(r.points.empty());

@@ -8,12 +8,23 @@
 // cancels about 7 digits there).
 #include "imuwb/analysis/special_functions.hpp"
 
+#include <math.h>  // lgamma_r
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
 namespace imuwb::analysis {
+
+namespace {
+// std::lgamma writes the global `signgam`: a data race when two analyses run at once (found by
+// ThreadSanitizer in the batch report, two sessions analysed on two threads). lgamma_r does not.
+double log_gamma(double x) noexcept {
+    int sign = 0;
+    return ::lgamma_r(x, &sign);
+}
+}  // namespace
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -97,7 +108,7 @@ double gamma_inv_tail(double a, double target, bool lower) {
     double x = wh > 0.0 ? 0.5 * nu * wh * wh * wh : 0.0;
     if (lower) {
         // Small-x start from P(a, x) ~ x^a / Gamma(a + 1); better for small a or far left tail.
-        const double xs = std::exp((std::log(target) + std::lgamma(a + 1.0)) / a);
+        const double xs = std::exp((std::log(target) + log_gamma(a + 1.0)) / a);
         if (x <= 0.0 || (xs < 0.5 * a && xs < x)) x = xs;
     } else if (x <= 0.0) {
         x = a;
@@ -147,7 +158,7 @@ double gamma_inv_tail(double a, double target, bool lower) {
 double stirling_error(double a) {
     if (!(a > 0.0)) return kNaN;
     if (a < 15.0) {
-        return std::lgamma(a + 1.0) - (a + 0.5) * std::log(a) + a -
+        return log_gamma(a + 1.0) - (a + 0.5) * std::log(a) + a -
                0.5 * std::log(2.0 * std::numbers::pi);
     }
     const double r = 1.0 / a;
