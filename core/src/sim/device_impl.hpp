@@ -91,6 +91,16 @@ struct VirtualVn100::Impl {
     void send_error(int code);
     // Queues bytes of async output; false when the output buffer is full (budget exhausted).
     bool send_async(std::string bytes);
+    // The faults of one async frame (ASCII line or binary packet), drawn in a fixed order (drop,
+    // corrupt, garbage) so that a seed always gives the same stream; nullopt: dropped (counted).
+    struct FrameFaults {
+        bool corrupt = false;
+        bool garbage = false;
+    };
+    std::optional<FrameFaults> draw_frame_faults(bool can_corrupt);
+    // Sends `frame` (after a garbage burst when that fault fired) and counts it in `sent`, or as
+    // over budget; false when it did not fit.
+    bool send_frame(std::string_view frame, const FrameFaults& faults, std::uint64_t& sent);
     std::int64_t queue(std::string bytes);
     void tick_async();
     void tick_binary(std::size_t i);

@@ -211,32 +211,10 @@ void VirtualVn100::Impl::tick_async() {
     if (cur.comm.serial_count) body += ",T" + std::to_string(output_count);
     std::string line = protocol::frame_ascii(body, checksum_mode());
 
-    const auto& f = opts.faults;
-    const double u_drop = fault_rng.uniform(), u_corrupt = fault_rng.uniform(),
-                 u_garbage = fault_rng.uniform();
-    if (u_drop < f.drop_prob) {
-        ++counters.dropped;
-        return;
-    }
-    const bool corrupt =
-        u_corrupt < f.corrupt_checksum_prob && checksum_mode() != ChecksumMode::None;
-    if (corrupt) corrupt_line(line, fault_rng);
-    std::string bytes;
-    const bool junk = u_garbage < f.garbage_prob;
-    if (junk) bytes = garbage(fault_rng);
-    const std::size_t junk_bytes = bytes.size();
-    bytes += line;
-    bytes += "\r\n";
-    if (!send_async(std::move(bytes))) {
-        ++counters.over_budget;
-        return;
-    }
-    ++counters.async_lines;
-    if (corrupt) ++counters.corrupted;
-    if (junk) {
-        ++counters.garbage_bursts;
-        counters.garbage_bytes += junk_bytes;
-    }
+    const auto faults = draw_frame_faults(checksum_mode() != ChecksumMode::None);
+    if (!faults) return;
+    if (faults->corrupt) corrupt_line(line, fault_rng);
+    if (!send_frame(line + "\r\n", *faults, counters.async_lines)) return;
     if (observer) observer(line);
 }
 
@@ -256,30 +234,43 @@ void VirtualVn100::Impl::tick_binary(std::size_t i) {
     auto packet =
         protocol::encode_binary_packet(selection_of(cfg), binary_bank[i]->sample(now, dt));
     if (packet.empty()) return;
+    const auto faults = draw_frame_faults(true);
+    if (!faults) return;
+    if (faults->corrupt) packet[packet.size() - 1] ^= 0x01;  // the CRC no longer matches
+    send_frame(std::string_view(reinterpret_cast<const char*>(packet.data()), packet.size()),
+               *faults, counters.binary_packets);
+}
+
+std::optional<VirtualVn100::Impl::FrameFaults> VirtualVn100::Impl::draw_frame_faults(
+    bool can_corrupt) {
     const auto& f = opts.faults;
     const double u_drop = fault_rng.uniform(), u_corrupt = fault_rng.uniform(),
                  u_garbage = fault_rng.uniform();
     if (u_drop < f.drop_prob) {
         ++counters.dropped;
-        return;
+        return std::nullopt;
     }
-    const bool corrupt = u_corrupt < f.corrupt_checksum_prob;
-    if (corrupt) packet[packet.size() - 1] ^= 0x01;  // the CRC no longer matches
+    return FrameFaults{can_corrupt && u_corrupt < f.corrupt_checksum_prob,
+                       u_garbage < f.garbage_prob};
+}
+
+bool VirtualVn100::Impl::send_frame(std::string_view frame, const FrameFaults& faults,
+                                    std::uint64_t& sent) {
     std::string bytes;
-    const bool junk = u_garbage < f.garbage_prob;
-    if (junk) bytes = garbage(fault_rng);
+    if (faults.garbage) bytes = garbage(fault_rng);
     const std::size_t junk_bytes = bytes.size();
-    bytes.append(reinterpret_cast<const char*>(packet.data()), packet.size());
+    bytes += frame;
     if (!send_async(std::move(bytes))) {
         ++counters.over_budget;
-        return;
+        return false;
     }
-    ++counters.binary_packets;
-    if (corrupt) ++counters.corrupted;
-    if (junk) {
+    ++sent;
+    if (faults.corrupt) ++counters.corrupted;
+    if (faults.garbage) {
         ++counters.garbage_bursts;
         counters.garbage_bytes += junk_bytes;
     }
+    return true;
 }
 
 void VirtualVn100::Impl::process_until(std::int64_t target) {
