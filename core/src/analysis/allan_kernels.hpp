@@ -8,6 +8,7 @@
 
 #include "imuwb/analysis/allan.hpp"
 #include "imuwb/analysis/uncertainty.hpp"
+#include "imuwb/common/huge_pages.hpp"
 #include "imuwb/common/progress.hpp"
 
 namespace imuwb::analysis::detail {
@@ -53,35 +54,9 @@ bool sum_squares(Estimator e, std::span<const double> x, std::int64_t m, WorkMet
 // Variance from the sum of squares: divides by the estimator's normalisation.
 double variance_from_sum(Estimator e, long double sum, std::int64_t n, std::int64_t m, double tau);
 
-// A large array of doubles (uninitialised). From 2 MiB up on Linux it is its own 2 MiB aligned
-// mapping advised for transparent huge pages: on this project's VMs first-touch 4 KiB page
-// faults cost ~30 ns per double, more than a pass of OADEV; the mapping is returned to the
-// system on destruction. Move-only; throws std::bad_alloc.
-class BigBuffer {
-  public:
-    BigBuffer() = default;
-    explicit BigBuffer(std::size_t n);
-    BigBuffer(BigBuffer&& o) noexcept : p_(o.p_), n_(o.n_), mapped_(o.mapped_) {
-        o.p_ = nullptr;
-        o.n_ = 0;
-        o.mapped_ = 0;
-    }
-    BigBuffer& operator=(BigBuffer&& o) noexcept;
-    BigBuffer(const BigBuffer&) = delete;
-    BigBuffer& operator=(const BigBuffer&) = delete;
-    ~BigBuffer();
-    double* data() noexcept { return p_; }
-    std::size_t size() const noexcept { return n_; }
-    std::span<double> span() noexcept { return {p_, n_}; }
-    std::span<const double> span() const noexcept { return {p_, n_}; }
-
-  private:
-    void release() noexcept;
-
-    double* p_ = nullptr;
-    std::size_t n_ = 0;
-    std::size_t mapped_ = 0;  // bytes mapped with mmap (0: malloc)
-};
+// A large array of doubles (uninitialised), on huge pages when large: on this project's VMs
+// first-touch 4 KiB page faults cost more than a pass of OADEV (common/huge_pages.hpp).
+using BigBuffer = HugeArray<double>;
 
 // Sum of v: four double lanes per block of kBlock values, long double across blocks.
 long double accurate_sum(std::span<const double> v);

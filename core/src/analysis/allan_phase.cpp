@@ -8,77 +8,11 @@
 #include <span>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 #include "allan_kernels.hpp"
 #include "imuwb/analysis/allan.hpp"
 
 namespace imuwb::analysis {
 namespace detail {
-
-namespace {
-constexpr std::size_t kHuge = std::size_t{2} << 20;  // 2 MiB
-}
-
-BigBuffer::BigBuffer(std::size_t n) : n_(n) {
-    if (n == 0) return;
-    if (n > (std::size_t{1} << 60) / sizeof(double)) throw std::bad_alloc();
-    const std::size_t bytes = n * sizeof(double);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (bytes >= kHuge) {
-        // Map 2 MiB more than needed, keep the 2 MiB aligned part, return the rest: the pages
-        // go back to the system on destruction (no heap fragmentation across runs).
-        const std::size_t mapped = (bytes + kHuge - 1) / kHuge * kHuge;
-        void* raw = mmap(nullptr, mapped + kHuge, PROT_READ | PROT_WRITE,
-                         MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-        if (raw == MAP_FAILED) throw std::bad_alloc();
-        const auto base = reinterpret_cast<std::uintptr_t>(raw);
-        const std::uintptr_t aligned = (base + kHuge - 1) / kHuge * kHuge;
-        if (aligned > base) munmap(raw, aligned - base);
-        const std::uintptr_t end = base + mapped + kHuge;
-        if (end > aligned + mapped)
-            munmap(reinterpret_cast<void*>(aligned + mapped), end - aligned - mapped);
-        madvise(reinterpret_cast<void*>(aligned), mapped, MADV_HUGEPAGE);  // advisory
-        p_ = reinterpret_cast<double*>(aligned);
-        mapped_ = mapped;
-        return;
-    }
-#endif
-    p_ = static_cast<double*>(std::malloc(bytes));
-    if (!p_) throw std::bad_alloc();
-}
-
-void BigBuffer::release() noexcept {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (mapped_) {
-        munmap(p_, mapped_);
-        p_ = nullptr;
-        mapped_ = 0;
-        return;
-    }
-#endif
-    std::free(p_);
-    p_ = nullptr;
-}
-
-BigBuffer& BigBuffer::operator=(BigBuffer&& o) noexcept {
-    if (this != &o) {
-        release();
-        p_ = o.p_;
-        n_ = o.n_;
-        mapped_ = o.mapped_;
-        o.p_ = nullptr;
-        o.n_ = 0;
-        o.mapped_ = 0;
-    }
-    return *this;
-}
-
-BigBuffer::~BigBuffer() {
-    release();
-}
 
 long double accurate_sum(std::span<const double> v) {
     long double total = 0.0L;

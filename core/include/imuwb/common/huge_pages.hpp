@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <span>
 #include <utility>
 
 namespace imuwb {
@@ -17,7 +18,7 @@ inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
 // Asks for huge pages on the 2 MiB-aligned interior of [p, p + bytes).
 inline void advise_huge_pages(const void* p, std::size_t bytes) noexcept {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (!p || bytes < 2 * kHugePage) return;
+    if (!p || bytes < kHugePage) return;
     const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
     const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHugePage - 1);
     if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
@@ -27,8 +28,8 @@ inline void advise_huge_pages(const void* p, std::size_t bytes) noexcept {
 #endif
 }
 
-// An uninitialised array of trivially copyable T, 2 MiB aligned and advised for huge pages when
-// large. Move-only; throws std::bad_alloc.
+// An uninitialised array of trivially copyable T; from 2 MiB up, 2 MiB aligned and advised for
+// huge pages. Move-only; throws std::bad_alloc.
 template <class T>
 class HugeArray {
   public:
@@ -36,10 +37,14 @@ class HugeArray {
     explicit HugeArray(std::size_t n) : n_(n) {
         if (n == 0) return;
         if (n > (std::size_t{1} << 60) / sizeof(T)) throw std::bad_alloc();
-        const std::size_t bytes = (n * sizeof(T) + kHugePage - 1) / kHugePage * kHugePage;
-        p_ = static_cast<T*>(std::aligned_alloc(kHugePage, bytes));
+        if (n * sizeof(T) < kHugePage) {  // small: a plain allocation, no 2 MiB padding
+            p_ = static_cast<T*>(std::malloc(n * sizeof(T)));
+        } else {
+            const std::size_t bytes = (n * sizeof(T) + kHugePage - 1) / kHugePage * kHugePage;
+            p_ = static_cast<T*>(std::aligned_alloc(kHugePage, bytes));
+            advise_huge_pages(p_, bytes);
+        }
         if (!p_) throw std::bad_alloc();
-        advise_huge_pages(p_, bytes);
     }
     HugeArray(HugeArray&& o) noexcept
         : p_(std::exchange(o.p_, nullptr)), n_(std::exchange(o.n_, 0)) {}
@@ -60,6 +65,8 @@ class HugeArray {
     std::size_t size() const noexcept { return n_; }
     T& operator[](std::size_t i) noexcept { return p_[i]; }
     const T& operator[](std::size_t i) const noexcept { return p_[i]; }
+    std::span<T> span() noexcept { return {p_, n_}; }
+    std::span<const T> span() const noexcept { return {p_, n_}; }
 
   private:
     T* p_ = nullptr;
