@@ -10,7 +10,8 @@ namespace imuwb::cli {
 
 const char* const kConfigureUsage =
     "Usage: imuwb configure --port P [--baud B|auto] [--type T] [--rate HZ] [--new-baud B]\n"
-    "                       [--binary N:VALUES] [--checksum xor8|crc16] [--save]\n"
+    "                       [--binary N:VALUES] [--checksum xor8|crc16]\n"
+    "                       [--serial-count N] [--save]\n"
     "\n"
     "Configures a VN-100 in the safe order: pause async output ($VNASY,0), write each register\n"
     "and wait for its echo (timeout and retries), for a new baud rate write register 5, wait\n"
@@ -30,13 +31,16 @@ const char* const kConfigureUsage =
     "                      1:1,1,01,0029 (port 1, 800 Hz, Common: TimeStartup+Gyro+Accel);\n"
     "                      N:0,0,00 turns it off. May be given once per output.\n"
     "  --checksum M        xor8 or crc16 for the unit's output\n"
+    "  --serial-count N    register 30 SerialCount: 0 off, else a ',T' count on every async\n"
+    "                      line, from which the link counts sequence gaps\n"
     "  --save              write the settings to flash ($VNWNV; keep the unit still)\n"
     "  --timeout S         give up after S seconds (default 30)\n";
 
 int cmd_configure(const std::vector<std::string>& argv, Io& io) {
     Args args(argv, {"save"});
     args.allow_only(
-        {"port", "baud", "type", "rate", "new-baud", "binary", "checksum", "save", "timeout"});
+        {"port", "baud", "type", "rate", "new-baud", "binary", "checksum", "serial-count", "save",
+         "timeout"});
     const auto port = args.value("port");
     if (!port) throw std::invalid_argument("--port is required (see 'imuwb ports')");
     const auto baud = parse_baud_option(args, "baud");
@@ -67,6 +71,11 @@ int cmd_configure(const std::vector<std::string>& argv, Io& io) {
             cfg.checksum = protocol::ChecksumMode::Crc16;
         else
             throw std::invalid_argument("--checksum expects xor8 or crc16, got '" + *c + "'");
+    }
+    if (auto n = args.number("serial-count")) {
+        if (*n < 0 || *n > 255 || *n != static_cast<double>(static_cast<int>(*n)))
+            throw std::invalid_argument("--serial-count expects an integer 0-255");
+        cfg.serial_count = static_cast<std::uint8_t>(*n);
     }
     cfg.save_to_flash = args.flag("save");
     const double timeout_s = args.number("timeout").value_or(30.0);

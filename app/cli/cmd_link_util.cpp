@@ -87,7 +87,14 @@ std::string describe(const link::DeviceConfig& c) {
               << " Hz)\n";
     }
     if (c.checksum)
-        s << "checksum: " << (*c.checksum == protocol::ChecksumMode::Crc16 ? "CRC-16" : "8-bit XOR")
+        s << "checksum: "
+          << (*c.checksum == protocol::ChecksumMode::Crc16  ? "CRC-16"
+              : *c.checksum == protocol::ChecksumMode::Xor8 ? "8-bit XOR"
+                                                            : "none")
+          << "\n";
+    if (c.serial_count)
+        s << "serial count: "
+          << (*c.serial_count ? "on (" + std::to_string(*c.serial_count) + ")" : std::string("off"))
           << "\n";
     return s.str();
 }

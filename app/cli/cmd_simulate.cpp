@@ -36,6 +36,8 @@ const char* const kSimulateUsage =
     "                     pitch_deg=-2,yaw_deg=30,temp=25,temp_drift=0.5 (SI units)\n"
     "  --faults SPEC      corrupt=P,garbage=P,drop=P (per line), stall=AFTER:FOR,\n"
     "                     disconnect=AFTER:FOR (seconds of device time)\n"
+    "  --crc16-code N     the register 30 SerialChecksum value this firmware takes as CRC-16:\n"
+    "                     2 (VNPL, UM004; default) or 3 (VNSDK); the other is taken as 8-bit\n"
     "  --duration S       stop after S seconds (required with --out)\n"
     "  --out FILE         offline: write a session file instead of opening a pseudo-terminal\n";
 
@@ -59,7 +61,8 @@ void print_counters(std::ostream& out, const sim::SimCounters& c) {
 int cmd_simulate(const std::vector<std::string>& argv, Io& io) {
     const Args args(argv, {});
     args.allow_only(
-        {"link", "rate", "baud", "type", "profile", "seed", "noise", "faults", "duration", "out"});
+        {"link", "rate", "baud", "type", "profile", "seed", "noise", "faults", "crc16-code", "duration",
+         "out"});
     if (!args.positional().empty())
         throw std::invalid_argument("takes no positional arguments (got '" + args.positional()[0] +
                                     "')");
@@ -77,6 +80,10 @@ int cmd_simulate(const std::vector<std::string>& argv, Io& io) {
         opts.seed = static_cast<std::uint64_t>(*s);
     }
     opts.faults = sim::parse_faults(args.value_or("faults", ""));
+    if (auto c = args.number("crc16-code")) {
+        if (*c != 2 && *c != 3) throw std::invalid_argument("--crc16-code: expected 2 or 3");
+        opts.crc16_serial_checksum = static_cast<std::uint8_t>(*c);
+    }
     if (auto n = args.value("noise")) {
         auto m = sim::noise_model_for_profile(opts.profile);
         sim::apply_overrides(m, *n);

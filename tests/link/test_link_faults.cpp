@@ -114,9 +114,10 @@ TEST(LinkFaults, UnplugIsDetectedAndReconnectResumesTheSameSessionWithTheGapMark
     rig.dev->unplug();
     ASSERT_TRUE(waitUntil([&] { return rec.hasError(LinkError::Kind::Disconnected); }, 3000));
     ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Reconnecting; }, 1000));
-    // What was recorded before the unplug is in the file (the writer flushes within 200 ms).
+    // While the device is away the file is closed cleanly, with everything recorded so far.
     spin(250);
     const FileContents mid = readSessionFile(file);
+    EXPECT_TRUE(mid.closed_cleanly) << "the file stayed open during the unplug";
     const std::size_t before = asyncLines(mid.lines).size();
     EXPECT_GT(before, 10u);
     spin(300);
@@ -134,10 +135,18 @@ TEST(LinkFaults, UnplugIsDetectedAndReconnectResumesTheSameSessionWithTheGapMark
     EXPECT_NE(fc.markers[0].find("GAP"), std::string::npos) << fc.markers[0];
     EXPECT_NE(fc.markers[1].find("reconnected"), std::string::npos) << fc.markers[1];
     EXPECT_GT(asyncLines(fc.lines).size(), before + 10);
-    // The session loads, with its markers.
+    // The session loads as one recording resumed once: no "records after #END" warning, the
+    // trailer counting the whole file, and the sample times running on across the gap.
     const auto loaded = session::load_session(file);
     ASSERT_TRUE(loaded.ok()) << loaded.message;
     EXPECT_GT(loaded.session.size(), before + 10);
+    EXPECT_TRUE(loaded.session.report.closed_cleanly);
+    EXPECT_EQ(loaded.session.metadata.value("resumes", 0), 1);
+    for (const auto& w : loaded.session.report.warnings) {
+        EXPECT_EQ(w.find("after the #END"), std::string::npos) << w;
+        EXPECT_EQ(w.find("trailer counts"), std::string::npos) << w;
+    }
+    EXPECT_GT(loaded.session.report.gaps, 0u);
     link.shutdown();
 }
 

@@ -74,16 +74,32 @@ TEST(SimCommands, ChecksumModesAndUncheckedCommands) {
 }
 
 TEST(SimCommands, Crc16OutputAfterRegister30Write) {
-    VirtualVn100 dev(quiet_options());
-    EXPECT_EQ(ask(dev, p::encode_write_register(30, "0,0,0,0,3,0,1")),
-              line_for("VNWRG,30,0,0,0,0,3,0,1"));  // the reply still in the old mode
+    VirtualVn100 dev(quiet_options());  // SerialChecksum 2 = CRC-16 (VNPL, UM004)
+    EXPECT_EQ(ask(dev, p::encode_write_register(30, "0,0,0,0,2,0,1")),
+              line_for("VNWRG,30,0,0,0,0,2,0,1"));  // the reply still in the old mode
     EXPECT_EQ(dev.output_checksum(), p::ChecksumMode::Crc16);
     const std::string r = ask(dev, p::encode_read_register(30));
-    EXPECT_EQ(r, line_for("VNRRG,30,0,0,0,0,3,0,1", p::ChecksumMode::Crc16));
+    EXPECT_EQ(r, line_for("VNRRG,30,0,0,0,0,2,0,1", p::ChecksumMode::Crc16));
     EXPECT_EQ(r.substr(r.find('*')).size(), 7u);  // "*hhhh\r\n"
     EXPECT_EQ(ask(dev, p::encode_write_register(30, "0,0,0,0,1,0,1")),
               line_for("VNWRG,30,0,0,0,0,1,0,1", p::ChecksumMode::Crc16));
     EXPECT_EQ(dev.output_checksum(), p::ChecksumMode::Xor8);
+}
+
+// The CRC-16 value of SerialChecksum is unverified on real firmware (2 per VNPL/UM004, 3 per
+// VNSDK): the simulator plays either, and takes the other value as 8-bit.
+TEST(SimCommands, Crc16ValueIsTheFirmwaresChoice) {
+    SimOptions o = quiet_options();
+    o.crc16_serial_checksum = 3;
+    VirtualVn100 dev(o);
+    ask(dev, p::encode_write_register(30, "0,0,0,0,2,0,1"));
+    EXPECT_EQ(dev.output_checksum(), p::ChecksumMode::Xor8);
+    const std::string r = ask(dev, p::encode_read_register(30));
+    EXPECT_EQ(r, line_for("VNRRG,30,0,0,0,0,2,0,1"));  // what was written, in 8-bit mode
+    ask(dev, p::encode_write_register(30, "0,0,0,0,3,0,1"));
+    EXPECT_EQ(dev.output_checksum(), p::ChecksumMode::Crc16);
+    ask(dev, p::encode_write_register(30, "0,0,0,0,0,0,1", p::ChecksumMode::Crc16));
+    EXPECT_EQ(dev.output_checksum(), p::ChecksumMode::None);
 }
 
 // Every $VNERR the simulator produces, with the command that provokes it.

@@ -49,7 +49,7 @@ AllanPlot::AllanPlot(QWidget* parent) : PlotView(parent) {
     c->addAxis(x_, Qt::AlignBottom);
     c->addAxis(y_, Qt::AlignLeft);
     c->legend()->setAlignment(Qt::AlignRight);
-    setChart(c);
+    adoptChart(c);
     setMinimumSize(400, 300);
     connect(this, &PlotView::resetRequested, this, [this] {
         setChannels(

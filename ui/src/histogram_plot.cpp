@@ -29,7 +29,7 @@ HistogramPlot::HistogramPlot(QWidget* parent) : PlotView(parent) {
         s->attachAxis(y_);
     }
     c->legend()->setAlignment(Qt::AlignBottom);
-    setChart(c);
+    adoptChart(c);
     setMinimumHeight(200);
 }
 

@@ -69,7 +69,7 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
             gp.series[i]->attachAxis(gp.x);
             gp.series[i]->attachAxis(gp.y);
         }
-        gp.view->setChart(c);
+        gp.view->adoptChart(c);
         gp.view->setMinimumHeight(150);
         gp.unit = new QComboBox;
         gp.unit->setObjectName(QStringLiteral("liveUnit%1").arg(static_cast<int>(g)));

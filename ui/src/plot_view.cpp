@@ -17,6 +17,13 @@ PlotView::PlotView(QWidget* parent) : QChartView(parent) {
     setFocusPolicy(Qt::StrongFocus);
 }
 
+void PlotView::adoptChart(QChart* c) {
+    QChart* old = chart();
+    if (old == c) return;
+    setChart(c);
+    delete old;
+}
+
 void PlotView::resetZoom() {
     chart()->zoomReset();
     emit resetRequested();

@@ -12,6 +12,11 @@ class PlotView : public QChartView {
   public:
     explicit PlotView(QWidget* parent = nullptr);
 
+    // Shows `chart` and deletes the one shown before. (QChartView's constructor makes a default
+    // chart, and QChartView::setChart only releases the previous one: calling it alone leaked a
+    // chart per plot, found by LeakSanitizer in the GUI tests.)
+    void adoptChart(QChart* chart);
+
     // Zoom/pan on the horizontal axis only (time series) or on both (log-log plots).
     void setHorizontalOnly(bool on) { horizontal_only_ = on; }
     // Back to the full range (the owner decides what that is: resetRequested()).

@@ -88,7 +88,7 @@ RecordingPanel::RecordingPanel(link::Link* lnk, QWidget* parent) : QWidget(paren
         series_[i]->attachAxis(x_);
         series_[i]->attachAxis(y_);
     }
-    plot_->setChart(c);
+    plot_->adoptChart(c);
     plot_->setMinimumHeight(220);
 
     auto* layout = new QVBoxLayout(this);

@@ -19,7 +19,7 @@ TimeSeriesPlot::TimeSeriesPlot(const QString& title, QWidget* parent)
     y_ = new QValueAxis;
     c->addAxis(x_, Qt::AlignBottom);
     c->addAxis(y_, Qt::AlignLeft);
-    setChart(c);
+    adoptChart(c);
     // Dense traces on screen without antialiasing (a few times faster to paint); exports set
     // their own render hints.
     setRenderHint(QPainter::Antialiasing, false);

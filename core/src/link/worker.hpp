@@ -103,6 +103,14 @@ class Worker : public QObject {
     bool applyConfig(const DeviceConfig& config, DeviceConfig& applied);
     bool writeAndConfirm(const std::string& what, const std::string& line);
     bool switchBaud(std::uint32_t baud);
+    // Register 30's SerialChecksum, verified by the checksum width of the unit's next reply.
+    bool switchChecksum(protocol::ChecksumMode mode);
+    bool writeSerialCount(std::uint8_t count);
+    // While the device is away (unplug, port error) the session file is closed cleanly
+    // (suspendRecording) and reopened for appending when it is back (resumeRecording): one
+    // session, "#END" then "#RESUME" in the file, and GAP markers on either side.
+    void suspendRecording();
+    void resumeRecording(const nlohmann::json& why);
 
     // --- data path (worker_ingest.cpp) ---
     void onReadyRead();

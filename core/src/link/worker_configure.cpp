@@ -3,10 +3,13 @@
 // verify with a model read -> $VNWNV if asked -> $VNASY,1. A faster baud is switched before the
 // other writes (so that a higher rate fits), a slower one after them.
 #include <chrono>
+#include <optional>
 #include <thread>
+#include <vector>
 
 #include "imuwb/protocol/ascii.hpp"
 #include "imuwb/protocol/commands.hpp"
+#include "imuwb/protocol/line.hpp"
 #include "imuwb/protocol/registers.hpp"
 #include "worker.hpp"
 
@@ -33,6 +36,84 @@ bool Worker::writeAndConfirm(const std::string& what, const std::string& line) {
     const Outcome o = command(line);
     if (o.ok()) return true;
     if (o.kind != Outcome::Kind::Aborted) emit errorOccurred(commandError(what, o));
+    return false;
+}
+
+bool Worker::writeSerialCount(std::uint8_t count) {
+    Outcome o = readRegister(protocol::reg::CommunicationProtocolControl);
+    protocol::CommProtocolControl cpc;
+    if (!o.ok() || !protocol::parse_comm_protocol_control(o.payload, cpc)) {
+        emit errorOccurred(commandError("reading register 30 (serial count)", o));
+        return false;
+    }
+    cpc.serial_count = count;
+    std::string err;
+    const auto v = protocol::format_comm_protocol_control(cpc, &err);
+    if (!v) {
+        emit errorOccurred(LinkError{LinkError::Kind::Other, QString::fromStdString(err)});
+        return false;
+    }
+    if (!writeAndConfirm("setting the serial count (register 30)",
+                         encode_write_register(30, *v, tx_checksum_)))
+        return false;
+    last_count_.reset();  // counting starts again with the next counted line
+    return true;
+}
+
+bool Worker::switchChecksum(protocol::ChecksumMode mode) {
+    using protocol::ChecksumMode;
+    const char* what = "setting the checksum (register 30)";
+    Outcome o = readRegister(protocol::reg::CommunicationProtocolControl);
+    protocol::CommProtocolControl cpc;
+    if (!o.ok() || !protocol::parse_comm_protocol_control(o.payload, cpc)) {
+        emit errorOccurred(commandError("reading register 30 (checksum mode)", o));
+        return false;
+    }
+    // SerialChecksum: 1 = 8-bit. CRC-16 is 2 per VNPL/UM004 and 3 per VNSDK, and which one a
+    // given firmware takes is unverified: try 2, then 3, and believe only the unit's replies.
+    std::vector<std::uint8_t> candidates{1};
+    if (mode == ChecksumMode::Crc16) candidates = {2, 3};
+    std::string tried;
+    std::optional<Outcome> rejected;
+    for (const std::uint8_t value : candidates) {
+        cpc.serial_checksum = value;
+        std::string err;
+        const auto v = protocol::format_comm_protocol_control(cpc, &err);
+        if (!v) {
+            emit errorOccurred(LinkError{LinkError::Kind::Other, QString::fromStdString(err)});
+            return false;
+        }
+        tried += (tried.empty() ? "" : " and ") + std::to_string(value);
+        o = command(encode_write_register(30, *v, tx_checksum_));
+        if (o.kind == Outcome::Kind::DeviceError) {  // e.g. invalid parameter: the next value
+            rejected = o;
+            continue;
+        }
+        if (!o.ok()) {
+            if (o.kind != Outcome::Kind::Aborted) emit errorOccurred(commandError(what, o));
+            return false;
+        }
+        // The reply to a read of register 30 is framed in the mode the unit now uses.
+        o = readRegister(protocol::reg::CommunicationProtocolControl);
+        if (!o.ok()) {
+            emit errorOccurred(commandError("verifying the checksum mode (register 30)", o));
+            return false;
+        }
+        const ChecksumMode now = protocol::check_line(o.line).mode;
+        if (now == mode) {
+            tx_checksum_ = mode == ChecksumMode::Crc16 ? ChecksumMode::Crc16 : ChecksumMode::Xor8;
+            if (mode == ChecksumMode::Crc16)
+                emit warning(QString("CRC-16 on: this unit takes SerialChecksum = %1").arg(value));
+            return true;
+        }
+    }
+    const QString why =
+        QString("the unit does not answer in %1 mode after SerialChecksum = %2")
+            .arg(mode == ChecksumMode::Crc16 ? "CRC-16" : "8-bit", QString::fromStdString(tried));
+    LinkError e = rejected ? commandError(what, *rejected)
+                           : LinkError{LinkError::Kind::DeviceError, QString(what) + ": " + why};
+    if (rejected) e.message += " (" + why + ")";
+    emit errorOccurred(e);
     return false;
 }
 
@@ -88,25 +169,13 @@ bool Worker::applyConfig(const DeviceConfig& req, DeviceConfig& applied) {
         ok = switchBaud(*req.baud);
         if (ok) applied.baud = *req.baud;
     }
+    if (ok && req.serial_count) {
+        ok = writeSerialCount(*req.serial_count);
+        if (ok) applied.serial_count = req.serial_count;
+    }
     if (ok && req.checksum) {
-        Outcome o = readRegister(protocol::reg::CommunicationProtocolControl);
-        protocol::CommProtocolControl cpc;
-        if (o.ok() && protocol::parse_comm_protocol_control(o.payload, cpc)) {
-            // 1 = 8-bit; CRC-16 is 2 per VNPL/UM004 (3 per VNSDK; UNVERIFIED, read back below).
-            cpc.serial_checksum = *req.checksum == protocol::ChecksumMode::Crc16 ? 2 : 1;
-            const auto v = protocol::format_comm_protocol_control(cpc, &err);
-            ok = v && writeAndConfirm("setting the checksum (register 30)",
-                                      encode_write_register(30, *v, tx_checksum_));
-            if (ok) {
-                applied.checksum = req.checksum;
-                tx_checksum_ = *req.checksum == protocol::ChecksumMode::Crc16
-                                   ? protocol::ChecksumMode::Crc16
-                                   : protocol::ChecksumMode::Xor8;
-            }
-        } else {
-            emit errorOccurred(commandError("reading register 30 (checksum mode)", o));
-            ok = false;
-        }
+        ok = switchChecksum(*req.checksum);
+        if (ok) applied.checksum = req.checksum;
     }
     if (ok && req.async_type) {
         const auto code = adorCode(*req.async_type);

@@ -4,6 +4,7 @@
 
 #include "imuwb/protocol/commands.hpp"
 #include "imuwb/protocol/registers.hpp"
+#include "imuwb/protocol/line.hpp"
 #include "worker.hpp"
 
 namespace imuwb::link {
@@ -204,9 +205,12 @@ void Worker::readConfiguration() {
     }
     protocol::CommProtocolControl cpc;
     o = readRegister(protocol::reg::CommunicationProtocolControl);
-    if (o.ok() && protocol::parse_comm_protocol_control(o.payload, cpc))
-        config_.checksum =
-            cpc.serial_checksum == 1 ? protocol::ChecksumMode::Xor8 : protocol::ChecksumMode::Crc16;
+    // The mode the unit uses is the one its reply is framed in (register 30's CRC-16 value
+    // differs between VectorNav's own libraries).
+    if (o.ok() && protocol::parse_comm_protocol_control(o.payload, cpc)) {
+        config_.checksum = protocol::check_line(o.line).mode;
+        config_.serial_count = cpc.serial_count;
+    }
     bool binary_on = false;
     for (const auto& bo : config_.binary_outputs)
         if (bo && bo->async_mode != 0 && bo->rate_divisor != 0 && bo->groups != 0) binary_on = true;
@@ -232,6 +236,7 @@ void Worker::handlePortLost() {
     const QString why = lost_reason_;
     stall_timer_.stop();
     if (state_ == LinkState::Reconnecting) {  // a failed reconnect attempt
+        suspendRecording();
         transport_->close();
         return;
     }
@@ -241,17 +246,17 @@ void Worker::handlePortLost() {
     const std::int64_t now = session::SessionWriter::now_ns();
     if (writer_) {
         flushSkipped(now);
-        // The writer's own thread hands it to the kernel within its flush interval (<= 200 ms).
-        // (No SessionWriter::flush() from here: calling it while the flusher thread writes
-        // deadlocks, mu_ against io_mu_, in the writer as it stands.)
+        // With reconnect on, the file is closed cleanly now and resumed when the port is back;
+        // without, closeRecording() below closes it for good.
         writeMarker("GAP", {{"reason", why.toStdString()}, {"reconnect", auto_reconnect_}});
+        if (auto_reconnect_) suspendRecording();
     }
     const QString what = QString("lost %1 (%2).").arg(port_, why);
     if (auto_reconnect_) {
         emit errorOccurred(LinkError{
             LinkError::Kind::Disconnected,
-            what + (writer_ ? " The recording so far is on disk; it resumes in the same file, "
-                              "with the gap marked, when the device returns."
+            what + (writer_ ? " The recording so far is closed cleanly on disk; it resumes in "
+                              "the same file, with the gap marked, when the device returns."
                             : " Reconnecting when the device returns.")});
         setState(LinkState::Reconnecting);
         reconnect_timer_.start();
@@ -274,10 +279,13 @@ void Worker::reconnectTick() {
         if (!transport_->open(b, err)) return;  // not back yet
     }
     reconnect_timer_.stop();
+    // The port is back: every byte from here on is recorded again (the probe replies too).
+    resumeRecording({{"reason", "port reopened"}, {"port", port_.toStdString()}, {"baud", b}});
     bool ok = tryBaud(b);
     if (!ok && auto_baud_ && !lost_ && !aborted()) ok = detectBaud().has_value();
     if (aborted()) return;
     if (!ok || lost_) {
+        suspendRecording();
         transport_->close();
         lost_ = false;
         reconnect_timer_.start();

@@ -24,6 +24,7 @@ nlohmann::json configJson(const DeviceConfig& c) {
         j["checksum"] = *c.checksum == protocol::ChecksumMode::Crc16  ? "crc16"
                         : *c.checksum == protocol::ChecksumMode::Xor8 ? "xor8"
                                                                       : "none";
+    if (c.serial_count) j["serial_count"] = *c.serial_count;
     return j;
 }
 
@@ -57,6 +58,37 @@ void Worker::startRecording(const QString& path, const QString& notes) {
     records_ = 0;
     recorded_bytes_ = 0;
     emit recordingStarted(path);
+}
+
+void Worker::suspendRecording() {
+    if (!writer_ || !writer_->is_open()) return;
+    recordSpan(session::SessionWriter::now_ns(), recorded_to_, framer_.offset());
+    try {
+        writer_->close();  // the #END trailer: the file is whole while the device is away
+    } catch (const std::exception& e) {
+        emit errorOccurred(
+            LinkError{LinkError::Kind::Other, QString("closing the recording: %1").arg(e.what())});
+    }
+    raw_.clear();
+}
+
+void Worker::resumeRecording(const nlohmann::json& why) {
+    if (!writer_ || writer_->is_open()) return;
+    try {
+        writer_->resume(why);
+    } catch (const std::exception& e) {
+        emit errorOccurred(LinkError{
+            LinkError::Kind::Other,
+            QString("cannot resume the recording: %1. What was recorded is closed on disk; start "
+                    "a new recording.")
+                .arg(e.what())});
+        writer_.reset();
+        emit recordingStopped(record_path_, records_);
+        return;
+    }
+    raw_.clear();
+    raw_base_ = framer_.offset();
+    recorded_to_ = raw_base_;
 }
 
 void Worker::stopRecording() {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "csv_rows.hpp"
 #include "csv_tokenize.hpp"
 #include "file_util.hpp"
 #include "imuwb/protocol/number.hpp"
@@ -19,23 +20,6 @@ namespace imuwb::session {
 using csvdetail::lower;
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::size_t kMaxListed = 20;
-
-bool parse_cell(std::string_view cell, double& v) {
-    if (cell.empty()) {
-        v = kNaN;
-        return true;
-    }
-    const auto st = protocol::parse_double(cell, v);
-    if (st == protocol::NumberStatus::Ok) return true;
-    if (st == protocol::NumberStatus::NotFinite) {
-        v = kNaN;
-        return true;
-    }
-    return false;
-}
 
 // Time column preference: exact names first, then patterns.
 int time_rank(const std::string& n) {
@@ -79,19 +63,6 @@ double median_abs(const std::vector<double>& v) {
     std::nth_element(a.begin(), mid, a.end());
     return *mid;
 }
-
-bool is_raw_line(std::string_view cell) {
-    while (!cell.empty() && (cell.front() == '\r' || cell.front() == '\n' || cell.front() == ' '))
-        cell.remove_prefix(1);
-    return cell.starts_with("$VN");
-}
-
-struct Column {
-    std::string file_name;
-    std::string channel;  // "" = Other under its own name, "-" = dropped
-    std::vector<double> values;
-    bool numeric = true;
-};
 
 }  // namespace
 
@@ -168,119 +139,23 @@ std::string guess_channel(std::string_view column_name) {
     return kind + "_" + axis;
 }
 
-LoadResult load_csv_text(std::string_view text, const std::string& source, const CsvOptions& opt) {
-    LoadReport report;
-    report.loader = "csv";
-    std::size_t listed = 0;
-    auto warn = [&](std::string w) {
-        if (listed++ < kMaxListed) report.warnings.push_back(std::move(w));
-    };
-    auto at = [&](std::uint64_t line) { return source + ":" + std::to_string(line) + ": "; };
+namespace {
 
-    // Lines (CR LF or LF), skipping blank and '#' comment lines before the header.
-    std::vector<std::pair<std::string_view, std::uint64_t>> lines;
-    lines.reserve(text.size() / 64 + 4);
-    {
-        std::size_t pos = 0;
-        std::uint64_t no = 0;
-        while (pos < text.size()) {
-            std::size_t e = text.find('\n', pos);
-            if (e == std::string_view::npos) e = text.size();
-            std::string_view l = text.substr(pos, e - pos);
-            ++no;
-            pos = e + 1;
-            if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-            std::string_view t = l;
-            while (!t.empty() && (t.front() == ' ' || t.front() == '\t'))
-                t.remove_prefix(1);
-            if (t.empty() || t.front() == '#') continue;
-            if (l.find('\0') != std::string_view::npos) {
-                warn(at(no) + "line holds NUL bytes: skipped (is this really a text file?)");
-                ++report.lines_bad;
-                continue;
-            }
-            lines.emplace_back(l, no);
-        }
-    }
-    if (lines.empty()) return load_error(source + ": no data rows (empty file or only comments)");
-
-    const char delim = opt.delimiter ? opt.delimiter : csvdetail::detect_delimiter(lines[0].first);
-    std::vector<std::string> fields;
-    csvdetail::split_fields(lines[0].first, delim, fields);
-    bool header = false;
-    if (opt.has_header) {
-        header = *opt.has_header;
-    } else {
-        for (const auto& f : fields) {
-            double v;
-            if (!parse_cell(f, v) && !is_raw_line(f)) header = true;
-        }
-    }
-    const std::size_t ncol = fields.size();
-    if (ncol == 0) return load_error(at(lines[0].second) + "no columns found");
-    if (ncol > 4096)
-        return load_error(at(lines[0].second) + "more than 4096 columns: not a sensor table");
-    std::vector<Column> cols(ncol);
-    for (std::size_t c = 0; c < ncol; ++c)
-        cols[c].file_name = header ? fields[c] : "col" + std::to_string(c + 1);
-
-    // Read every data row.
-    std::vector<std::string> raw_cells;
-    std::ptrdiff_t raw_col = -1;
-    const std::size_t first = header ? 1 : 0;
-    std::uint64_t rows = 0, since = 0;
-    for (std::size_t li = first; li < lines.size(); ++li) {
-        if (++since >= 8192) {
-            since = 0;
-            if (!report_progress(opt.progress,
-                                 0.8 * static_cast<double>(li) / static_cast<double>(lines.size())))
-                return load_cancelled();
-        }
-        csvdetail::split_fields(lines[li].first, delim, fields);
-        ++report.lines_total;
-        if (fields.size() != ncol) {
-            ++report.lines_bad;
-            warn(at(lines[li].second) + "expected " + std::to_string(ncol) + " fields, found " +
-                 std::to_string(fields.size()) + ": row skipped");
-            continue;
-        }
-        if (rows == 0) {
-            for (std::size_t c = 0; c < ncol; ++c) {
-                double v;
-                if (is_raw_line(fields[c]) && raw_col < 0) {
-                    raw_col = static_cast<std::ptrdiff_t>(c);
-                    cols[c].numeric = false;  // never a time or data column (fuzz regression)
-                } else if (!parse_cell(fields[c], v))
-                    cols[c].numeric = false;
-            }
-        }
-        bool row_ok = true;
-        for (std::size_t c = 0; c < ncol; ++c) {
-            if (static_cast<std::ptrdiff_t>(c) == raw_col || !cols[c].numeric) continue;
-            double v;
-            if (!parse_cell(fields[c], v)) {
-                row_ok = false;
-                warn(at(lines[li].second) + "column '" + cols[c].file_name + "': '" +
-                     fields[c].substr(0, 40) + "' is not a number: row skipped");
-                break;
-            }
-        }
-        if (!row_ok) {
-            ++report.lines_bad;
-            continue;
-        }
-        for (std::size_t c = 0; c < ncol; ++c) {
-            if (static_cast<std::ptrdiff_t>(c) == raw_col) {
-                raw_cells.push_back(fields[c]);
-            } else if (cols[c].numeric) {
-                double v;
-                parse_cell(fields[c], v);
-                cols[c].values.push_back(v);
-            }
-        }
-        ++rows;
-    }
+// Everything after the rows are read: channel mapping, the time column and its unit, unit checks
+// of the mapped columns, the raw column, and the session.
+LoadResult build_session(csvdetail::RowReader& rr, const std::string& source,
+                         const CsvOptions& opt, LoadReport& report) {
+    using csvdetail::Column;
+    if (!rr.started()) return load_error(source + ": no data rows (empty file or only comments)");
+    const std::uint64_t rows = rr.rows();
     if (rows == 0) return load_error(source + ": no readable data rows");
+    std::vector<Column>& cols = rr.columns();
+    const std::size_t ncol = cols.size();
+    const bool header = rr.header();
+    const char delim = rr.delimiter();
+    const std::ptrdiff_t raw_col = rr.raw_column();
+    std::vector<std::string>& raw_cells = rr.raw_cells();
+    auto warn = [&](std::string w) { rr.warn(std::move(w)); };
 
     // Channel mapping: explicit map, then guesses.
     for (auto& c : cols) {
@@ -459,9 +334,7 @@ LoadResult load_csv_text(std::string_view text, const std::string& source, const
             if (!c.numeric && static_cast<std::ptrdiff_t>(&c - cols.data()) != raw_col)
                 report.warnings.push_back(source + ": text column '" + c.file_name + "' ignored");
     }
-    if (listed > kMaxListed)
-        report.warnings.push_back(source + ": " + std::to_string(listed - kMaxListed) +
-                                  " more problem(s) not listed");
+    rr.finish_warnings();
     if (!report_progress(opt.progress, 0.95)) return load_cancelled();
 
     LoadResult r;
@@ -482,10 +355,81 @@ LoadResult load_csv_text(std::string_view text, const std::string& source, const
     return r;
 }
 
-LoadResult load_csv(const std::filesystem::path& path, const CsvOptions& options) {
-    std::string bytes, err;
-    if (!detail::read_whole_file(path, bytes, err)) return load_error(err);
-    return load_csv_text(bytes, path.string(), options);
+}  // namespace
+
+LoadResult load_csv_text(std::string_view text, const std::string& source, const CsvOptions& opt) {
+    LoadReport report;
+    report.loader = "csv";
+    csvdetail::RowReader rr(source, opt, report);
+    std::size_t pos = 0;
+    std::uint64_t no = 0, since = 0;
+    while (pos < text.size()) {
+        std::size_t e = text.find('\n', pos);
+        if (e == std::string_view::npos) e = text.size();
+        if (!rr.line(text.substr(pos, e - pos), ++no)) return load_error(rr.error());
+        pos = e + 1;
+        if (++since >= 8192) {
+            since = 0;
+            if (!report_progress(opt.progress,
+                                 0.8 * static_cast<double>(pos) / static_cast<double>(text.size())))
+                return load_cancelled();
+        }
+    }
+    return build_session(rr, source, opt, report);
+}
+
+// Read size of the streaming loader, and the longest line it accepts (a binary file has none).
+constexpr std::size_t kBlockBytes = std::size_t{4} << 20;
+constexpr std::size_t kMaxLineBytes = std::size_t{16} << 20;
+
+LoadResult load_csv(const std::filesystem::path& path, const CsvOptions& opt) {
+    const std::string source = path.string();
+    detail::BlockFile f;
+    std::string err;
+    if (!f.open(path, err)) return load_error(err);
+    LoadReport report;
+    report.loader = "csv";
+    csvdetail::RowReader rr(source, opt, report);
+    // Blocks of the file, split into lines; a line cut by a block boundary is carried over.
+    std::string carry;
+    std::vector<char> block(kBlockBytes);
+    std::uint64_t no = 0, offset = 0, carry_start = 0;
+    for (;;) {
+        const long n = f.read(block.data(), block.size(), err);
+        if (n < 0) return load_error(err);
+        if (n == 0) break;
+        const std::string_view chunk(block.data(), static_cast<std::size_t>(n));
+        std::size_t pos = 0;
+        while (pos < chunk.size()) {
+            const std::size_t e = chunk.find('\n', pos);
+            if (e == std::string_view::npos) {
+                if (carry.empty()) carry_start = offset + pos;
+                carry.append(chunk.substr(pos));
+                if (carry.size() > kMaxLineBytes)
+                    return load_error(rr.at(no + 1) + "a line longer than " +
+                                      std::to_string(kMaxLineBytes >> 20) +
+                                      " MiB (from byte offset " + std::to_string(carry_start) +
+                                      "): not a text table");
+                break;
+            }
+            bool ok;
+            if (carry.empty()) {
+                ok = rr.line(chunk.substr(pos, e - pos), ++no);
+            } else {
+                carry.append(chunk.substr(pos, e - pos));
+                ok = rr.line(carry, ++no);
+                carry.clear();
+            }
+            if (!ok) return load_error(rr.error());
+            pos = e + 1;
+        }
+        offset += static_cast<std::uint64_t>(n);
+        const double size = static_cast<double>(std::max<std::uint64_t>(f.size(), offset));
+        if (!report_progress(opt.progress, 0.8 * static_cast<double>(offset) / size))
+            return load_cancelled();
+    }
+    if (!carry.empty() && !rr.line(carry, ++no)) return load_error(rr.error());
+    return build_session(rr, source, opt, report);
 }
 
 }  // namespace imuwb::session

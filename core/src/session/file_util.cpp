@@ -40,4 +40,44 @@ bool read_whole_file(const std::filesystem::path& path, std::string& out, std::s
     return true;
 }
 
+BlockFile::~BlockFile() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+bool BlockFile::open(const std::filesystem::path& path, std::string& error) {
+    path_ = path.string();
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) {
+        error = path_ + ": cannot open: " + std::strerror(errno);
+        return false;
+    }
+    struct stat st {};
+    if (::fstat(fd_, &st) == 0) {
+        if (S_ISDIR(st.st_mode)) {
+            error = path_ + ": is a directory";
+            return false;
+        }
+        if (st.st_size > 0) size_ = static_cast<std::uint64_t>(st.st_size);
+    }
+    ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
+    return true;
+}
+
+long BlockFile::read(char* buf, std::size_t n, std::string& error) {
+    std::size_t got = 0;
+    while (got < n) {  // fill the block (pipes and FIFOs return short reads)
+        const ssize_t r = ::read(fd_, buf + got, n - got);
+        if (r < 0) {
+            if (errno == EINTR) continue;
+            error = path_ + ": read error at byte offset " + std::to_string(offset_ + got) + ": " +
+                    std::strerror(errno);
+            return -1;
+        }
+        if (r == 0) break;
+        got += static_cast<std::size_t>(r);
+    }
+    offset_ += got;
+    return static_cast<long>(got);
+}
+
 }  // namespace imuwb::session::detail

@@ -1,5 +1,7 @@
 #pragma once
-// Private helper: read a whole (moderately sized) file.
+// Private helpers: read a whole (moderately sized) file, or a big one block by block.
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -7,5 +9,24 @@ namespace imuwb::session::detail {
 
 // Reads `path` into `out`; on failure returns false with "<path>: <reason>" in `error`.
 bool read_whole_file(const std::filesystem::path& path, std::string& out, std::string& error);
+
+// A file read front to back in blocks (the streaming loaders).
+class BlockFile {
+public:
+    BlockFile() = default;
+    BlockFile(const BlockFile&) = delete;
+    BlockFile& operator=(const BlockFile&) = delete;
+    ~BlockFile();
+    // False with "<path>: <reason>" in `error` (missing, unreadable, a directory).
+    bool open(const std::filesystem::path& path, std::string& error);
+    // Up to `n` bytes; 0 at the end; -1 with the path and byte offset in `error`.
+    long read(char* buf, std::size_t n, std::string& error);
+    std::uint64_t size() const noexcept { return size_; }
+
+private:
+    int fd_ = -1;
+    std::string path_;
+    std::uint64_t size_ = 0, offset_ = 0;
+};
 
 }  // namespace imuwb::session::detail

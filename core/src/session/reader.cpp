@@ -248,6 +248,7 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
     s.source_path = path.string();
     s.metadata = info.meta;
     if (!info.trailer.is_null()) s.metadata["trailer"] = info.trailer;
+    if (info.resumes) s.metadata["resumes"] = info.resumes;
     if (!marker_list.empty()) s.metadata["markers"] = std::move(marker_list);
     s.metadata["other_frames"] = other;
     if (auto it = info.meta.find("device"); it != info.meta.end() && it->is_object()) try {

@@ -187,6 +187,8 @@ RangeResult scan_range(const std::filesystem::path& path, const File& file, std:
                     other_warning(
                         ln, std::string("summary trailer is not valid JSON (") + e.what() + ")");
                 }
+            } else if (line.starts_with(format::kResumePrefix)) {
+                r.events.push_back({RangeResult::Event::Kind::Resume, ln, {}});
             } else {
                 other_warning(ln, "unknown '#' line ignored");
             }
@@ -325,6 +327,11 @@ void replay(const std::filesystem::path& path, const RangeResult& r, ReplayState
                 info.trailer = e.trailer;
                 info.closed_cleanly = true;
                 st.after_end = true;
+                break;
+            case RangeResult::Event::Kind::Resume:  // closed, then recording again: not "after"
+                st.after_end = false;
+                info.closed_cleanly = false;  // until the next #END
+                ++info.resumes;
                 break;
             case RangeResult::Event::Kind::Truncated:
                 info.closed_cleanly = false;

@@ -62,7 +62,7 @@ struct RangeResult {
     std::vector<Warning> warnings;
     // Events that decide closed_cleanly and the "records after #END" warning.
     struct Event {
-        enum class Kind { FirstRecord, End, Truncated } kind;
+        enum class Kind { FirstRecord, End, Resume, Truncated } kind;
         std::uint64_t line = 0;
         nlohmann::json trailer;  // End
     };

@@ -238,6 +238,44 @@ void SessionWriter::close() {
     }
 }
 
+void SessionWriter::resume(const nlohmann::json& why) {
+    std::filesystem::path path;
+    {
+        std::lock_guard lock(mu_);
+        if (fd_ >= 0) return;
+        path = path_;
+    }
+    if (path.empty()) throw std::runtime_error("resume: no session file was opened");
+    if (flusher_.joinable()) {
+        flusher_.request_stop();
+        flusher_.join();
+    }
+    const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd < 0)
+        throw std::runtime_error(path.string() + ": cannot reopen the session file to resume: " +
+                                 std::strerror(errno));
+    nlohmann::json j = why.is_object() ? why : nlohmann::json::object();
+    j["resume_utc"] = iso_utc(std::chrono::system_clock::now());
+    j["resume_monotonic_ns"] = now_ns();
+    std::string line(format::kResumePrefix);
+    line.append(j.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace)).push_back('\n');
+    const int e = write_all(fd, line);
+    if (e) {
+        ::close(fd);
+        throw std::runtime_error(path.string() + ": cannot resume the session file: " +
+                                 std::strerror(e));
+    }
+    {
+        std::lock_guard lock(mu_);
+        if (options_.sync) ::fdatasync(fd);
+        fd_ = fd;
+        failed_ = false;
+        error_.clear();
+        buffer_.clear();
+    }
+    flusher_ = std::jthread([this](std::stop_token st) { flusher_loop(st); });
+}
+
 WriterCounts SessionWriter::counts() const {
     std::lock_guard lock(mu_);
     return counts_;

@@ -354,10 +354,7 @@ std::size_t VirtualVn100::Impl::async_line_bytes(std::uint32_t ador,
     std::string body = std::string(info->header) + "," + detail::data_fields(info->kind, s);
     if (comm.serial_status) body += ",S0000";
     if (comm.serial_count) body += ",T1000000";
-    const auto mode = comm.serial_checksum == 0   ? ChecksumMode::None
-                      : comm.serial_checksum == 1 ? ChecksumMode::Xor8
-                                                  : ChecksumMode::Crc16;
-    return protocol::frame_ascii(body, mode).size() + 2;
+    return protocol::frame_ascii(body, mode_of(comm)).size() + 2;
 }
 
 bool VirtualVn100::Impl::fits_baud(const DeviceSettings& s) const {

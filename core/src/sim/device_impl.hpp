@@ -86,6 +86,7 @@ struct VirtualVn100::Impl {
 
     // --- output (virtual_vn100.cpp) ---
     protocol::ChecksumMode checksum_mode() const noexcept;
+    protocol::ChecksumMode mode_of(const protocol::CommProtocolControl& c) const noexcept;
     // Queues a command reply (never dropped by the budget). Returns when its last byte is sent.
     std::int64_t send_reply(std::string_view body);
     void send_error(int code);

@@ -83,15 +83,13 @@ VirtualVn100::Impl::Impl(SimOptions o)
 }
 
 ChecksumMode VirtualVn100::Impl::checksum_mode() const noexcept {
-    switch (cur.comm.serial_checksum) {
-        case 0:
-            return ChecksumMode::None;
-        case 2:
-        case 3:
-            return ChecksumMode::Crc16;
-        default:
-            return ChecksumMode::Xor8;
-    }
+    return mode_of(cur.comm);
+}
+
+ChecksumMode VirtualVn100::Impl::mode_of(const protocol::CommProtocolControl& c) const noexcept {
+    if (c.serial_checksum == 0) return ChecksumMode::None;
+    return c.serial_checksum == opts.crc16_serial_checksum ? ChecksumMode::Crc16
+                                                           : ChecksumMode::Xor8;
 }
 
 bool VirtualVn100::Impl::connected_at(std::int64_t t) const noexcept {

@@ -52,6 +52,9 @@ struct DeviceConfig {
     std::array<std::optional<protocol::BinaryOutputConfig>, 3> binary_outputs{};
     bool save_to_flash = false;                      // $VNWNV after the writes
     std::optional<protocol::ChecksumMode> checksum;  // register 30 serial checksum: Xor8 or Crc16
+    // Register 30 SerialCount: 0 off; otherwise the unit appends ",T<count>" to each async line,
+    // and the link counts the missing counts as sequence gaps (Health::sequence_gaps).
+    std::optional<std::uint8_t> serial_count;
 };
 
 // Live counters, emitted about twice a second.

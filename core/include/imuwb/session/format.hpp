@@ -20,6 +20,8 @@ namespace imuwb::session::format {
 inline constexpr std::string_view kMagic = "#IMUWB-SESSION 1";
 inline constexpr std::string_view kMetaPrefix = "#META ";
 inline constexpr std::string_view kEndPrefix = "#END ";
+// A cleanly closed recording that goes on (after a reconnect): records follow again.
+inline constexpr std::string_view kResumePrefix = "#RESUME ";
 inline constexpr int kVersion = 1;
 
 enum class RecordKind { Line, Bytes, Marker };

@@ -27,6 +27,7 @@ struct SessionFileInfo {
     nlohmann::json trailer;                          // the #END object (null if absent)
     bool closed_cleanly = false;
     std::uint64_t records = 0;
+    std::uint64_t resumes = 0;  // #RESUME lines: closed cleanly, then recording again
 };
 
 // Called once per record with its 1-based line number; return false to stop early (the read

@@ -74,6 +74,11 @@ class SessionWriter {
     // Flushes, writes the #END trailer, syncs and closes. Safe to call twice. Throws
     // std::runtime_error on an I/O error (the data written before it stays in the file).
     void close();
+    // Reopens the file of the last open(), after close(), for appending: writes a
+    // "#RESUME {json}" line (`why` plus the wall-clock and monotonic time) and goes on recording
+    // into the same session; counts() go on from where they were, so the next #END counts the
+    // whole file. No-op while open. Throws std::runtime_error naming the file.
+    void resume(const nlohmann::json& why = nlohmann::json::object());
 
     WriterCounts counts() const;
     const std::filesystem::path& path() const noexcept { return path_; }

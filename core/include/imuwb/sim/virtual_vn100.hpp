@@ -59,6 +59,9 @@ struct SimOptions {
     std::uint64_t seed = 1;
     std::optional<NoiseModel> model;  // empty: noise_model_for_profile(profile)
     Faults faults;
+    // The register 30 SerialChecksum value this firmware takes as CRC-16: 2 (VNPL, UM004) or 3
+    // (VNSDK); real firmware is unverified, so both exist here. The other value is taken as 8-bit.
+    std::uint8_t crc16_serial_checksum = 2;
 };
 
 // What happened, for tests and the CLI summary.

@@ -1,0 +1,140 @@
+// The CSV row reader (csv_rows.hpp).
+#include "csv_rows.hpp"
+
+#include <limits>
+
+#include "csv_tokenize.hpp"
+#include "imuwb/protocol/number.hpp"
+
+namespace imuwb::session::csvdetail {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kMaxColumns = 4096;
+}  // namespace
+
+bool parse_cell(std::string_view cell, double& v) {
+    if (cell.empty()) {
+        v = kNaN;
+        return true;
+    }
+    const auto st = protocol::parse_double(cell, v);
+    if (st == protocol::NumberStatus::Ok) return true;
+    if (st == protocol::NumberStatus::NotFinite) {
+        v = kNaN;
+        return true;
+    }
+    return false;
+}
+
+bool is_raw_line(std::string_view cell) {
+    while (!cell.empty() && (cell.front() == '\r' || cell.front() == '\n' || cell.front() == ' '))
+        cell.remove_prefix(1);
+    return cell.starts_with("$VN");
+}
+
+RowReader::RowReader(std::string source, const CsvOptions& options, LoadReport& report)
+    : source_(std::move(source)), opt_(options), report_(report) {}
+
+std::string RowReader::at(std::uint64_t line) const {
+    return source_ + ":" + std::to_string(line) + ": ";
+}
+
+void RowReader::warn(std::string w) {
+    if (listed_++ < kMaxListed) report_.warnings.push_back(std::move(w));
+}
+
+void RowReader::finish_warnings() {
+    if (listed_ > kMaxListed)
+        report_.warnings.push_back(source_ + ": " + std::to_string(listed_ - kMaxListed) +
+                                   " more problem(s) not listed");
+}
+
+bool RowReader::line(std::string_view l, std::uint64_t no) {
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    std::string_view t = l;
+    while (!t.empty() && (t.front() == ' ' || t.front() == '\t'))
+        t.remove_prefix(1);
+    if (t.empty() || t.front() == '#') return true;  // blank and comment lines
+    if (l.find('\0') != std::string_view::npos) {
+        warn(at(no) + "line holds NUL bytes: skipped (is this really a text file?)");
+        ++report_.lines_bad;
+        return true;
+    }
+    if (!started_) return first_line(l, no);
+    data_line(l, no);
+    return true;
+}
+
+bool RowReader::first_line(std::string_view l, std::uint64_t no) {
+    started_ = true;
+    delim_ = opt_.delimiter ? opt_.delimiter : detect_delimiter(l);
+    split_fields(l, delim_, fields_);
+    if (opt_.has_header) {
+        header_ = *opt_.has_header;
+    } else {
+        for (const auto& f : fields_) {
+            double v;
+            if (!parse_cell(f, v) && !is_raw_line(f)) header_ = true;
+        }
+    }
+    const std::size_t ncol = fields_.size();
+    if (ncol == 0) {
+        error_ = at(no) + "no columns found";
+        return false;
+    }
+    if (ncol > kMaxColumns) {
+        error_ = at(no) + "more than 4096 columns: not a sensor table";
+        return false;
+    }
+    cols_.resize(ncol);
+    for (std::size_t c = 0; c < ncol; ++c)
+        cols_[c].file_name = header_ ? fields_[c] : "col" + std::to_string(c + 1);
+    if (!header_) data_line(l, no);
+    return true;
+}
+
+void RowReader::data_line(std::string_view l, std::uint64_t no) {
+    split_fields(l, delim_, fields_);
+    ++report_.lines_total;
+    const std::size_t ncol = cols_.size();
+    if (fields_.size() != ncol) {
+        ++report_.lines_bad;
+        warn(at(no) + "expected " + std::to_string(ncol) + " fields, found " +
+             std::to_string(fields_.size()) + ": row skipped");
+        return;
+    }
+    if (rows_ == 0) {  // the first good row decides which columns are numbers and which is raw
+        for (std::size_t c = 0; c < ncol; ++c) {
+            double v;
+            if (is_raw_line(fields_[c]) && raw_col_ < 0) {
+                raw_col_ = static_cast<std::ptrdiff_t>(c);
+                cols_[c].numeric = false;  // never a time or data column (fuzz regression)
+            } else if (!parse_cell(fields_[c], v)) {
+                cols_[c].numeric = false;
+            }
+        }
+    }
+    row_.clear();
+    for (std::size_t c = 0; c < ncol; ++c) {
+        if (static_cast<std::ptrdiff_t>(c) == raw_col_ || !cols_[c].numeric) continue;
+        double v;
+        if (!parse_cell(fields_[c], v)) {
+            warn(at(no) + "column '" + cols_[c].file_name + "': '" + fields_[c].substr(0, 40) +
+                 "' is not a number: row skipped");
+            ++report_.lines_bad;
+            return;
+        }
+        row_.push_back(v);
+    }
+    std::size_t k = 0;
+    for (std::size_t c = 0; c < ncol; ++c) {
+        if (static_cast<std::ptrdiff_t>(c) == raw_col_)
+            raw_cells_.push_back(fields_[c]);
+        else if (cols_[c].numeric)
+            cols_[c].values.push_back(row_[k++]);
+    }
+    ++rows_;
+}
+
+}  // namespace imuwb::session::csvdetail

@@ -1,0 +1,71 @@
+#pragma once
+// Private to the CSV importer: the row reader. It takes the file one physical line at a time (so
+// a file is never held in memory whole), settles the delimiter and header on the first data
+// line, and keeps one vector of numbers per numeric column plus the raw `$VN...` cells.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "imuwb/session/csv.hpp"
+
+namespace imuwb::session::csvdetail {
+
+struct Column {
+    std::string file_name;
+    std::string channel;  // "" = Other under its own name, "-" = dropped
+    std::vector<double> values;
+    bool numeric = true;
+};
+
+// At most this many problems are listed one by one; the rest are counted.
+inline constexpr std::size_t kMaxListed = 20;
+
+bool parse_cell(std::string_view cell, double& v);
+bool is_raw_line(std::string_view cell);
+
+class RowReader {
+public:
+    RowReader(std::string source, const CsvOptions& options, LoadReport& report);
+
+    // One physical line without its '\n' (a trailing '\r' is dropped), numbered from 1.
+    // Returns false on a fatal error (then error() says what, naming the file and line).
+    bool line(std::string_view l, std::uint64_t no);
+
+    // A warning, counted against kMaxListed.
+    void warn(std::string w);
+    // Appends "N more problem(s) not listed" when some were held back.
+    void finish_warnings();
+
+    const std::string& error() const noexcept { return error_; }
+    bool started() const noexcept { return started_; }
+    char delimiter() const noexcept { return delim_; }
+    bool header() const noexcept { return header_; }
+    std::uint64_t rows() const noexcept { return rows_; }
+    std::ptrdiff_t raw_column() const noexcept { return raw_col_; }
+    std::vector<Column>& columns() noexcept { return cols_; }
+    std::vector<std::string>& raw_cells() noexcept { return raw_cells_; }
+    std::string at(std::uint64_t line) const;
+
+private:
+    bool first_line(std::string_view l, std::uint64_t no);
+    void data_line(std::string_view l, std::uint64_t no);
+
+    std::string source_;
+    const CsvOptions& opt_;
+    LoadReport& report_;
+    std::string error_;
+    std::size_t listed_ = 0;
+    bool started_ = false;
+    char delim_ = ',';
+    bool header_ = false;
+    std::vector<Column> cols_;
+    std::vector<std::string> raw_cells_;
+    std::ptrdiff_t raw_col_ = -1;
+    std::uint64_t rows_ = 0;
+    std::vector<std::string> fields_;
+    std::vector<double> row_;
+};
+
+}  // namespace imuwb::session::csvdetail

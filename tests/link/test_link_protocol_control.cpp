@@ -1,0 +1,152 @@
+// Register 30 over a real pseudo-terminal: the ",T" serial count and the sequence gaps the link
+// counts from it, and the switch to CRC-16 whichever SerialChecksum value the firmware takes.
+#include <algorithm>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "imuwb/protocol/ascii.hpp"
+#include "imuwb/protocol/line.hpp"
+#include "pty_fixture.hpp"
+
+using namespace imuwb;
+using namespace imuwb::link;
+using namespace imuwb::link::test;
+
+namespace {
+
+sim::SimOptions sim50(const std::string& faults = "", std::uint8_t crc16_code = 2) {
+    sim::SimOptions o;
+    o.baud = 115200;
+    o.rate_hz = 50;
+    o.seed = 11;
+    o.faults = sim::parse_faults(faults);
+    o.crc16_serial_checksum = crc16_code;
+    return o;
+}
+
+bool openAndStream(Link& link, Recorder& rec, const QString& port) {
+    link.open(port, 115200);
+    return waitUntil([&] { return rec.streaming() || !rec.errors.empty(); }, 8000) &&
+           rec.streaming();
+}
+
+// The count field of an emitted "$VN...,T<n>*hh" line, or -1.
+long long countOf(const std::string& line) {
+    protocol::Sample s;
+    if (!protocol::parse_ascii_sample(line, s) || !s.has(protocol::field::Count)) return -1;
+    return static_cast<long long>(s.count);
+}
+
+// The register 30 writes among the commands the simulator received.
+std::vector<std::string> reg30Writes(PtyRig& rig) {
+    const auto log = rig.dev->with_device([](sim::VirtualVn100& d) { return d.command_log(); });
+    std::vector<std::string> w;
+    for (const auto& c : log)
+        if (c.rfind("$VNWRG,30,", 0) == 0) w.push_back(c);
+    return w;
+}
+
+}  // namespace
+
+TEST(LinkProtocolControl, SequenceGapsFromTheSerialCountEqualTheLinesTheUnitDropped) {
+    app();
+    PtyRig rig("seqgaps", sim50("drop=0.05"));
+    Link link(nullptr, fastOptions());
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    DeviceConfig cfg;
+    cfg.serial_count = 1;
+    link.configure(cfg);
+    ASSERT_TRUE(waitUntil([&] { return rec.configs.size() >= 2; }, 8000)) << rec.errorText();
+    ASSERT_TRUE(rec.errors.empty()) << rec.errorText();
+    EXPECT_EQ(rec.configs.back().serial_count.value_or(0), 1);
+    spin(3000);  // ~150 lines at 50 Hz, ~7 of them dropped
+    rig.dev->set_stalled(true);
+    spin(300);
+    const std::size_t seen = rec.health.size();
+    ASSERT_TRUE(waitUntil([&] { return rec.health.size() > seen + 1; }, 2000));
+    const Health h = rec.health.back();
+
+    // The truth: the counts the simulator put on the lines it sent. Between the first and the
+    // last counted line the link received, every count not sent is a dropped line.
+    std::vector<LiveSample> got;
+    link.samples().pop_all(got);
+    long long first = -1, last = -1;
+    for (const auto& s : got) {
+        if (!s.sample.has(protocol::field::Count)) continue;
+        if (first < 0) first = static_cast<long long>(s.sample.count);
+        last = static_cast<long long>(s.sample.count);
+    }
+    ASSERT_GT(first, 0) << "no counted line reached the link";
+    ASSERT_GT(last - first, 100);
+    std::set<long long> sent;
+    for (const auto& l : rig.emitted->snapshot())
+        if (const long long c = countOf(l); c >= first && c <= last) sent.insert(c);
+    const auto dropped = static_cast<quint64>((last - first + 1) - static_cast<long long>(sent.size()));
+    EXPECT_GT(dropped, 0u) << "the drop fault dropped nothing in the window: no test";
+    EXPECT_EQ(h.sequence_gaps, dropped);
+    EXPECT_LE(h.sequence_gaps,
+              rig.dev->with_device([](sim::VirtualVn100& d) { return d.counters().dropped; }));
+    link.shutdown();
+}
+
+TEST(LinkProtocolControl, Crc16OnAFirmwareThatTakesTwo) {
+    app();
+    PtyRig rig("crc2", sim50("", 2));
+    Link link(nullptr, fastOptions());
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    EXPECT_EQ(rec.configs.back().checksum.value_or(protocol::ChecksumMode::None),
+              protocol::ChecksumMode::Xor8);
+    DeviceConfig cfg;
+    cfg.checksum = protocol::ChecksumMode::Crc16;
+    link.configure(cfg);
+    ASSERT_TRUE(waitUntil([&] { return rec.configs.size() >= 2; }, 8000)) << rec.errorText();
+    ASSERT_TRUE(rec.errors.empty()) << rec.errorText();
+    EXPECT_EQ(rec.configs.back().checksum, protocol::ChecksumMode::Crc16);
+    const auto writes = reg30Writes(rig);
+    ASSERT_EQ(writes.size(), 1u);
+    EXPECT_NE(writes[0].find(",2,"), std::string::npos) << writes[0];
+    const auto before = rig.emitted->snapshot().size();
+    spin(600);
+    const auto lines = rig.emitted->snapshot();
+    ASSERT_GT(lines.size(), before + 10);
+    EXPECT_EQ(protocol::check_line(lines.back()).mode, protocol::ChecksumMode::Crc16)
+        << lines.back();
+    ASSERT_FALSE(rec.health.empty());
+    EXPECT_EQ(rec.health.back().checksum_failures, 0u);
+    link.shutdown();
+}
+
+// Regression for the unverified register 30 value: on a firmware that takes 3 for CRC-16, the
+// link wrote 2, the unit stayed in 8-bit mode, and the link reported CRC-16 on.
+TEST(LinkProtocolControl, Crc16OnAFirmwareThatTakesThreeIsFoundByItsReplies) {
+    app();
+    PtyRig rig("crc3", sim50("", 3));
+    Link link(nullptr, fastOptions());
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    DeviceConfig cfg;
+    cfg.checksum = protocol::ChecksumMode::Crc16;
+    link.configure(cfg);
+    ASSERT_TRUE(waitUntil([&] { return rec.configs.size() >= 2; }, 8000)) << rec.errorText();
+    ASSERT_TRUE(rec.errors.empty()) << rec.errorText();
+    EXPECT_EQ(rec.configs.back().checksum, protocol::ChecksumMode::Crc16);
+    const auto writes = reg30Writes(rig);
+    ASSERT_EQ(writes.size(), 2u);
+    EXPECT_NE(writes[0].find(",2,"), std::string::npos) << writes[0];
+    EXPECT_NE(writes[1].find(",3,"), std::string::npos) << writes[1];
+    EXPECT_TRUE(std::any_of(rec.warnings.begin(), rec.warnings.end(),
+                            [](const QString& w) { return w.contains("SerialChecksum = 3"); }));
+    EXPECT_EQ(rig.dev->with_device([](sim::VirtualVn100& d) { return d.output_checksum(); }),
+              protocol::ChecksumMode::Crc16);
+    // Commands still work in the new mode: a rate change afterwards succeeds.
+    DeviceConfig rate;
+    rate.rate_hz = 20;
+    link.configure(rate);
+    ASSERT_TRUE(waitUntil([&] { return rec.configs.size() >= 3; }, 8000)) << rec.errorText();
+    EXPECT_TRUE(rec.errors.empty()) << rec.errorText();
+    EXPECT_EQ(rig.dev->with_device([](sim::VirtualVn100& d) { return d.async_rate_hz(); }), 20.0);
+    link.shutdown();
+}
