@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (preset "fuzz", clang-14) and runs each for FUZZ_SECONDS
 # (default 30) on a corpus made of its committed seeds plus the files in ../shared/data.
-# A crash, leak or sanitizer report fails the script and leaves the reproducer in build/fuzz/.
+# A crash, leak, hang (-timeout), out-of-memory (-rss_limit_mb) or sanitizer report fails the script and leaves the reproducer in build/fuzz/.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds="${FUZZ_SECONDS:-30}"
@@ -12,7 +12,6 @@ cmake --build --preset fuzz --target $targets
 shared="$(cd .. && pwd)/shared/data"
 export LSAN_OPTIONS="suppressions=$(pwd)/tests/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 failures=0
-resource_warnings=0
 for t in $targets; do
   name=${t#fuzz_}
   work="build/fuzz/corpus/$name"
@@ -34,16 +33,12 @@ for t in $targets; do
   tail -n 12 "build/fuzz/corpus/$name.log"
   case $rc in
     0) ;;
-    70|71)
-      # libFuzzer's timeout (70) and out-of-memory (71) exits: reported, not failed, because
-      # the known case is inside matio/HDF5 (a hostile header makes matio allocate before we
-      # can check it); the reproducer is kept in build/fuzz/ for the next fix.
-      echo "WARNING: $t hit a timeout or out-of-memory (exit $rc); reproducer in build/fuzz/"
-      resource_warnings=$((resource_warnings + 1)) ;;
     *)
-      echo "FAILED: $t found a crash, leak or sanitizer error (exit $rc); reproducer in build/fuzz/"
+      # Crashes, leaks and sanitizer reports, and also libFuzzer's timeout (70) and
+      # out-of-memory (71) exits: a hostile file must neither hang nor exhaust memory.
+      echo "FAILED: $t found a crash, leak, hang, out-of-memory or sanitizer error (exit $rc); reproducer in build/fuzz/"
       failures=$((failures + 1)) ;;
   esac
 done
-echo "fuzzing done: $failures failing target(s), $resource_warnings resource warning(s)"
+echo "fuzzing done: $failures failing target(s)"
 [ "$failures" -eq 0 ]

@@ -1,4 +1,4 @@
-imuwb_add_test(NAME test_session_builder SOURCES test_builder.cpp LIBS imuwb_session LABEL session)
+imuwb_add_test(NAME test_session_builder SOURCES test_builder.cpp test_rate.cpp LIBS imuwb_session LABEL session)
 imuwb_add_test(NAME test_session_format SOURCES test_format.cpp test_resume.cpp LIBS imuwb_session LABEL session)
 imuwb_add_test(NAME test_session_raw SOURCES test_raw.cpp LIBS imuwb_session LABEL session)
 imuwb_add_test(NAME test_session_csv SOURCES test_csv.cpp test_csv_stream.cpp LIBS imuwb_session LABEL session)

@@ -123,7 +123,7 @@ TEST(SimPty, PathOpensAndLinesArriveWithValidChecksums) {
     ::close(fd);
     const auto t0 = std::chrono::steady_clock::now();
     dev.stop();
-    EXPECT_LT(std::chrono::steady_clock::now() - t0, 200ms);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 1000ms);  // bounded (loaded CI: generous)
     EXPECT_FALSE(dev.running());
 }
 

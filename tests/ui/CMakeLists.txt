@@ -12,6 +12,13 @@ imuwb_add_test(NAME test_ui_smoke QT
   LABEL ui)
 target_include_directories(test_ui_smoke PRIVATE ${CMAKE_SOURCE_DIR}/ui/src)
 
+imuwb_add_test(NAME test_ui_desktop QT
+  SOURCES test_ui_desktop.cpp
+  LIBS imuwb_ui Qt6::Test
+  LABEL ui
+  TIMEOUT 120)
+target_include_directories(test_ui_desktop PRIVATE ${CMAKE_SOURCE_DIR}/ui/src)
+
 imuwb_add_test(NAME test_ui_units QT
   SOURCES test_ui_units.cpp
   LIBS imuwb_ui Qt6::Test

@@ -1,7 +1,10 @@
 #pragma once
 // Shared by the workstation's tests: one offscreen QApplication, waiting for the window's worker
 // threads through the event loop (QTest::qWaitFor), and settings kept out of the user's.
+#include <unistd.h>
+
 #include <chrono>
+#include <string>
 #include <functional>
 
 #include <QApplication>
@@ -19,7 +22,12 @@ inline QApplication& ui_app() {
     static char name[] = "imuwb_ui_test";
     static char* argv[] = {name, nullptr};
     static QApplication* instance = [] {
-        QStandardPaths::setTestModeEnabled(true);  // QSettings under ~/.qttest, not the user's
+        QStandardPaths::setTestModeEnabled(true);  // nothing under the user's own folders
+        // Settings of this process only: CTest runs the GUI tests two at a time, and each
+        // opened file goes into the recent list (a shared file made the recent-files test racy).
+        QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope,
+                           QString::fromStdString(
+                               scratch_dir("ui_settings_" + std::to_string(::getpid())).string()));
         auto* a = new QApplication(argc, argv);
         QApplication::setOrganizationName(QStringLiteral("IMU Workbench Tests"));
         QApplication::setApplicationName(QStringLiteral("imu-workbench-test"));

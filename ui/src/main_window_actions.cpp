@@ -42,6 +42,7 @@ void MainWindow::buildMenus() {
     open->setShortcut(QKeySequence::Open);
     open->setObjectName(QStringLiteral("actionOpen"));
     recent_ = file->addMenu(tr("Open &Recent"));
+    recent_->setObjectName(QStringLiteral("menuRecent"));
     file->addAction(tr("Open the &Sample Session"), this, [this] { openSampleSession(); });
     file->addSeparator();
     QAction* ep = file->addAction(tr("Export &Plot..."), this, &MainWindow::exportPlotDialog);

@@ -189,6 +189,18 @@ void SessionBuilder::set_unit(std::string_view channel_name, std::string unit) {
     units_[std::string(channel_name)] = std::move(unit);
 }
 
+static double counted_rate(const std::vector<double>& t) {
+    double span = 0.0;
+    std::size_t steps = 0;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+        const double d = t[i] - t[i - 1];
+        if (!(d >= 0) || !std::isfinite(d) || d > 1.0) continue;
+        span += d;
+        ++steps;
+    }
+    return span > 0 ? static_cast<double>(steps) / span : 0.0;
+}
+
 double check_time_base(const std::vector<double>& t, double given_hz, LoadReport& report) {
     const std::size_t n = t.size();
     double rate = given_hz > 0 ? given_hz : 0.0;
@@ -203,6 +215,23 @@ double check_time_base(const std::vector<double>& t, double given_hz, LoadReport
             auto mid = dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2);
             std::nth_element(dts.begin(), mid, dts.end());
             if (*mid > 0) rate = 1.0 / *mid;
+        }
+        // Samples that arrive in bursts (a USB serial adapter hands over several lines per
+        // read, all with one receive time) make many steps zero, and the positive steps are
+        // then the burst intervals, not the sample period: count samples over the span instead,
+        // leaving out pauses longer than a second (regression: a 200 Hz stream whose host read
+        // two lines at a time came out at 187 Hz).
+        const std::size_t zero = (n - 1) - dts.size();
+        if (zero * 20 >= n - 1) {
+            if (const double counted = counted_rate(t); counted > 0) {
+                rate = counted;
+                std::ostringstream os;
+                os << zero << " of " << (n - 1)
+                   << " time steps are zero (samples received in bursts): the rate is counted "
+                      "over the span ("
+                   << rate << " Hz)";
+                report.warnings.push_back(os.str());
+            }
         }
     }
     report.gaps = report.duplicates = report.non_monotonic = 0;
@@ -258,6 +287,10 @@ Session SessionBuilder::finish(LoadReport report) {
     given_rate_hz_ = 0.0;
     reserve_ = 0;
     return s;
+}
+
+double SessionBuilder::counted_rate_hz() const noexcept {
+    return counted_rate(time_);
 }
 
 }  // namespace imuwb::session

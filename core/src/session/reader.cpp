@@ -1,6 +1,7 @@
 #include "imuwb/session/reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -15,6 +16,26 @@
 namespace imuwb::session {
 
 namespace {
+
+// The unit's configured output rate (#META config.rate_hz, the ADOF register) is the sample
+// rate, exactly: host receive times only estimate it (USB adapters deliver lines in bursts).
+// It is used when the samples agree with it: their count over the recording's span within 2 %.
+void use_configured_rate(SessionBuilder& b, const nlohmann::json& meta, LoadReport& report) {
+    const auto* cfg = meta.contains("config") ? &meta["config"] : nullptr;
+    if (!cfg || !cfg->is_object() || !cfg->contains("rate_hz") || !(*cfg)["rate_hz"].is_number())
+        return;
+    const double configured = (*cfg)["rate_hz"].get<double>();
+    if (!(configured > 0)) return;
+    const double counted = b.counted_rate_hz();
+    if (counted > 0 && std::fabs(counted / configured - 1.0) <= 0.02) {
+        b.set_nominal_rate(configured);
+    } else if (counted > 0) {
+        report.warnings.push_back("the unit was configured for " + std::to_string(configured) +
+                                  " Hz but " + std::to_string(counted) +
+                                  " samples per second arrived: the rate is taken from the "
+                                  "receive times");
+    }
+}
 
 constexpr std::size_t kMaxListedWarnings = scan::kMaxListedWarnings;
 using scan::where;
@@ -221,6 +242,7 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
     if (cancelled) return load_cancelled();
     if (!read_error.empty()) return load_error(read_error);
     scan::finish(path, st, info, report);
+    use_configured_rate(merged, info.meta, report);
     report.lines_total = lines_total;
     report.lines_good = lines_good;
     report.lines_bad += lines_bad;

@@ -60,6 +60,9 @@ class SessionBuilder {
 
     // Fixes the nominal rate instead of measuring it (e.g. an assumed 40 Hz).
     void set_nominal_rate(double hz) noexcept { given_rate_hz_ = hz; }
+    // Samples per second over the span of the times so far, leaving out pauses longer than a
+    // second (0 with fewer than two samples).
+    double counted_rate_hz() const noexcept;
 
     // Moves the columns into a Session: time_s starts at 0 (first sample), rate_hz is the given
     // rate or 1 / median(dt > 0); counts gaps (dt > 1.5 nominal), duplicates (dt == 0) and
