@@ -38,9 +38,8 @@ const char* const kConfigureUsage =
 
 int cmd_configure(const std::vector<std::string>& argv, Io& io) {
     Args args(argv, {"save"});
-    args.allow_only(
-        {"port", "baud", "type", "rate", "new-baud", "binary", "checksum", "serial-count", "save",
-         "timeout"});
+    args.allow_only({"port", "baud", "type", "rate", "new-baud", "binary", "checksum",
+                     "serial-count", "save", "timeout"});
     const auto port = args.value("port");
     if (!port) throw std::invalid_argument("--port is required (see 'imuwb ports')");
     const auto baud = parse_baud_option(args, "baud");

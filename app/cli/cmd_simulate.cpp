@@ -60,9 +60,8 @@ void print_counters(std::ostream& out, const sim::SimCounters& c) {
 
 int cmd_simulate(const std::vector<std::string>& argv, Io& io) {
     const Args args(argv, {});
-    args.allow_only(
-        {"link", "rate", "baud", "type", "profile", "seed", "noise", "faults", "crc16-code", "duration",
-         "out"});
+    args.allow_only({"link", "rate", "baud", "type", "profile", "seed", "noise", "faults",
+                     "crc16-code", "duration", "out"});
     if (!args.positional().empty())
         throw std::invalid_argument("takes no positional arguments (got '" + args.positional()[0] +
                                     "')");

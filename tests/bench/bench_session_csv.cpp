@@ -21,8 +21,8 @@ namespace {
 
 std::filesystem::path make_csv(long rows) {
     const char* t = std::getenv("TMPDIR");
-    const auto dir = std::filesystem::path(t ? t : "/tmp") /
-                     ("imuwb_bench_csv_" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::path(t ? t : "/tmp") / ("imuwb_bench_csv_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const auto p = dir / "5h40Hz.csv";
     std::ofstream out(p, std::ios::binary);
@@ -30,10 +30,10 @@ std::filesystem::path make_csv(long rows) {
     char buf[256];
     for (long i = 0; i < rows; ++i) {
         const double x = static_cast<double>(i);
-        const int n = std::snprintf(
-            buf, sizeof buf, "%.3f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f\n", x * 0.025,
-            1e-3 * std::sin(x * 0.1), 1e-3 * std::cos(x * 0.1), 2e-4, 0.01, -0.02, -9.80665,
-            2.1e-5, 0.4e-5, 4.3e-5);
+        const int n =
+            std::snprintf(buf, sizeof buf, "%.3f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f\n",
+                          x * 0.025, 1e-3 * std::sin(x * 0.1), 1e-3 * std::cos(x * 0.1), 2e-4, 0.01,
+                          -0.02, -9.80665, 2.1e-5, 0.4e-5, 4.3e-5);
         out.write(buf, n);
     }
     return p;

@@ -83,7 +83,8 @@ TEST(LinkProtocolControl, SequenceGapsFromTheSerialCountEqualTheLinesTheUnitDrop
     std::set<long long> sent;
     for (const auto& l : rig.emitted->snapshot())
         if (const long long c = countOf(l); c >= first && c <= last) sent.insert(c);
-    const auto dropped = static_cast<quint64>((last - first + 1) - static_cast<long long>(sent.size()));
+    const auto dropped =
+        static_cast<quint64>((last - first + 1) - static_cast<long long>(sent.size()));
     EXPECT_GT(dropped, 0u) << "the drop fault dropped nothing in the window: no test";
     EXPECT_EQ(h.sequence_gaps, dropped);
     EXPECT_LE(h.sequence_gaps,

@@ -14,8 +14,8 @@ using namespace imuwb::session;
 
 namespace {
 constexpr double kRate = 200.0;
-constexpr int kPerRead = 3;           // lines per read
-constexpr double kReadPeriod = 0.015;  // s: 3 lines of a 200 Hz stream
+constexpr int kPerRead = 3;               // lines per read
+constexpr double kReadPeriod = 0.015;     // s: 3 lines of a 200 Hz stream
 constexpr double kRateTolerance = 0.005;  // relative: one partial burst over 3000 samples
 
 double burst_time(int i) {

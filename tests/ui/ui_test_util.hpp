@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <string>
 #include <functional>
+#include <string>
 
 #include <QApplication>
 #include <QSettings>

@@ -3,8 +3,8 @@
 #include <array>
 
 #include "imuwb/protocol/commands.hpp"
-#include "imuwb/protocol/registers.hpp"
 #include "imuwb/protocol/line.hpp"
+#include "imuwb/protocol/registers.hpp"
 #include "worker.hpp"
 
 namespace imuwb::link {

@@ -143,8 +143,8 @@ namespace {
 
 // Everything after the rows are read: channel mapping, the time column and its unit, unit checks
 // of the mapped columns, the raw column, and the session.
-LoadResult build_session(csvdetail::RowReader& rr, const std::string& source,
-                         const CsvOptions& opt, LoadReport& report) {
+LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, const CsvOptions& opt,
+                         LoadReport& report) {
     using csvdetail::Column;
     if (!rr.started()) return load_error(source + ": no data rows (empty file or only comments)");
     const std::uint64_t rows = rr.rows();

@@ -26,7 +26,7 @@ bool parse_cell(std::string_view cell, double& v);
 bool is_raw_line(std::string_view cell);
 
 class RowReader {
-public:
+  public:
     RowReader(std::string source, const CsvOptions& options, LoadReport& report);
 
     // One physical line without its '\n' (a trailing '\r' is dropped), numbered from 1.
@@ -48,7 +48,7 @@ public:
     std::vector<std::string>& raw_cells() noexcept { return raw_cells_; }
     std::string at(std::uint64_t line) const;
 
-private:
+  private:
     bool first_line(std::string_view l, std::uint64_t no);
     void data_line(std::string_view l, std::uint64_t no);
 

@@ -12,7 +12,7 @@ bool read_whole_file(const std::filesystem::path& path, std::string& out, std::s
 
 // A file read front to back in blocks (the streaming loaders).
 class BlockFile {
-public:
+  public:
     BlockFile() = default;
     BlockFile(const BlockFile&) = delete;
     BlockFile& operator=(const BlockFile&) = delete;
@@ -23,7 +23,7 @@ public:
     long read(char* buf, std::size_t n, std::string& error);
     std::uint64_t size() const noexcept { return size_; }
 
-private:
+  private:
     int fd_ = -1;
     std::string path_;
     std::uint64_t size_ = 0, offset_ = 0;

@@ -1,8 +1,8 @@
 #include "imuwb/session/reader.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <system_error>

@@ -252,8 +252,8 @@ void SessionWriter::resume(const nlohmann::json& why) {
     }
     const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
     if (fd < 0)
-        throw std::runtime_error(path.string() + ": cannot reopen the session file to resume: " +
-                                 std::strerror(errno));
+        throw std::runtime_error(
+            path.string() + ": cannot reopen the session file to resume: " + std::strerror(errno));
     nlohmann::json j = why.is_object() ? why : nlohmann::json::object();
     j["resume_utc"] = iso_utc(std::chrono::system_clock::now());
     j["resume_monotonic_ns"] = now_ns();
@@ -262,8 +262,8 @@ void SessionWriter::resume(const nlohmann::json& why) {
     const int e = write_all(fd, line);
     if (e) {
         ::close(fd);
-        throw std::runtime_error(path.string() + ": cannot resume the session file: " +
-                                 std::strerror(e));
+        throw std::runtime_error(path.string() +
+                                 ": cannot resume the session file: " + std::strerror(e));
     }
     {
         std::lock_guard lock(mu_);
