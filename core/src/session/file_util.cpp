@@ -9,37 +9,6 @@
 
 namespace imuwb::session::detail {
 
-bool read_whole_file(const std::filesystem::path& path, std::string& out, std::string& error) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) {
-        error = path.string() + ": cannot open: " + std::strerror(errno);
-        return false;
-    }
-    struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-        ::close(fd);
-        error = path.string() + ": is a directory";
-        return false;
-    }
-    out.clear();
-    if (st.st_size > 0) out.reserve(static_cast<std::size_t>(st.st_size));
-    char buf[1 << 16];
-    for (;;) {
-        const ssize_t n = ::read(fd, buf, sizeof buf);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            error = path.string() + ": read error at byte offset " + std::to_string(out.size()) +
-                    ": " + std::strerror(errno);
-            ::close(fd);
-            return false;
-        }
-        if (n == 0) break;
-        out.append(buf, static_cast<std::size_t>(n));
-    }
-    ::close(fd);
-    return true;
-}
-
 BlockFile::~BlockFile() {
     if (fd_ >= 0) ::close(fd_);
 }

@@ -1,14 +1,11 @@
 #pragma once
-// Private helpers: read a whole (moderately sized) file, or a big one block by block.
+// Private helper: a file read block by block (the streaming loaders).
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 
 namespace imuwb::session::detail {
-
-// Reads `path` into `out`; on failure returns false with "<path>: <reason>" in `error`.
-bool read_whole_file(const std::filesystem::path& path, std::string& out, std::string& error);
 
 // A file read front to back in blocks (the streaming loaders).
 class BlockFile {
