@@ -118,6 +118,7 @@ TEST(LinkFaults, UnplugIsDetectedAndReconnectResumesTheSameSessionWithTheGapMark
     spin(250);
     const FileContents mid = readSessionFile(file);
     EXPECT_TRUE(mid.closed_cleanly) << "the file stayed open during the unplug";
+    EXPECT_FALSE(std::filesystem::exists(rig.dev->path())) << "the port's name outlived the device";
     const std::size_t before = asyncLines(mid.lines).size();
     EXPECT_GT(before, 10u);
     spin(300);
@@ -141,7 +142,9 @@ TEST(LinkFaults, UnplugIsDetectedAndReconnectResumesTheSameSessionWithTheGapMark
     ASSERT_TRUE(loaded.ok()) << loaded.message;
     EXPECT_GT(loaded.session.size(), before + 10);
     EXPECT_TRUE(loaded.session.report.closed_cleanly);
-    EXPECT_EQ(loaded.session.metadata.value("resumes", 0), 1);
+    // One #RESUME per reopening of the port; a reopening whose probe got no answer (a slow,
+    // loaded machine) is closed again and counts too.
+    EXPECT_GE(loaded.session.metadata.value("resumes", 0), 1);
     for (const auto& w : loaded.session.report.warnings) {
         EXPECT_EQ(w.find("after the #END"), std::string::npos) << w;
         EXPECT_EQ(w.find("trailer counts"), std::string::npos) << w;

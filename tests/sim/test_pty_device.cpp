@@ -185,7 +185,7 @@ TEST(SimPty, BaudChangeOverThePort) {
     ::close(fd);
 }
 
-TEST(SimPty, UnplugGivesTheReaderAHangupAndReplugRepointsTheLink) {
+TEST(SimPty, UnplugGivesTheReaderAHangupRemovesTheLinkAndReplugMakesItAgain) {
     const fs::path dir = imuwb::test::scratch_dir("sim_pty_unplug");
     const fs::path link = dir / "vn100";
     PtyDevice dev(SimOptions{}, link);
@@ -196,6 +196,7 @@ TEST(SimPty, UnplugGivesTheReaderAHangupAndReplugRepointsTheLink) {
     const std::string old_slave = dev.slave_path();
     dev.unplug();
     EXPECT_FALSE(dev.plugged());
+    EXPECT_FALSE(fs::exists(fs::symlink_status(link))) << "the port's name outlived the device";
     const auto r = read_for(fd, 500ms);
     EXPECT_TRUE(r.hangup || r.error == EIO) << "error " << r.error;
     dev.replug();

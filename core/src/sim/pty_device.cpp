@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <deque>
+#include <filesystem>
 #include <system_error>
 #include <thread>
 
@@ -117,6 +118,13 @@ void PtyDevice::open_pty() {
 
 void PtyDevice::close_master() {
     if (st_->master >= 0) ::close(st_->master);
+    // The port's name goes away with the device, as /dev/ttyUSB0 does on an unplug. (Left in
+    // place, the link pointed at a freed /dev/pts/N that the kernel gave to the next pty: a
+    // reconnecting link in one test opened another test's simulator and stole its bytes.)
+    if (st_->symlink) {
+        std::error_code ec;
+        std::filesystem::remove(*st_->symlink, ec);
+    }
     st_->master = -1;
     st_->plugged = false;
     st_->pending.clear();
