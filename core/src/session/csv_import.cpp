@@ -394,6 +394,7 @@ LoadResult load_csv(const std::filesystem::path& path, const CsvOptions& opt) {
     std::string carry;
     std::vector<char> block(kBlockBytes);
     std::uint64_t no = 0, offset = 0, carry_start = 0;
+    bool reserved = false;
     for (;;) {
         const long n = f.read(block.data(), block.size(), err);
         if (n < 0) return load_error(err);
@@ -424,6 +425,12 @@ LoadResult load_csv(const std::filesystem::path& path, const CsvOptions& opt) {
             pos = e + 1;
         }
         offset += static_cast<std::uint64_t>(n);
+        if (!reserved && rr.rows() > 0 && f.size() > offset) {
+            // Rows per byte of the first block, times the file size (+5 %).
+            reserved = true;
+            const double per_byte = static_cast<double>(rr.rows()) / static_cast<double>(offset);
+            rr.reserve(static_cast<std::size_t>(1.05 * per_byte * static_cast<double>(f.size())));
+        }
         const double size = static_cast<double>(std::max<std::uint64_t>(f.size(), offset));
         if (!report_progress(opt.progress, 0.8 * static_cast<double>(offset) / size))
             return load_cancelled();

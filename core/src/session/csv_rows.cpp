@@ -40,6 +40,12 @@ std::string RowReader::at(std::uint64_t line) const {
     return source_ + ":" + std::to_string(line) + ": ";
 }
 
+void RowReader::reserve(std::size_t rows) {
+    for (auto& c : cols_)
+        if (c.numeric) c.values.reserve(rows);
+    if (raw_col_ >= 0) raw_cells_.reserve(rows);
+}
+
 void RowReader::warn(std::string w) {
     if (listed_++ < kMaxListed) report_.warnings.push_back(std::move(w));
 }

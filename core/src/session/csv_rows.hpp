@@ -33,6 +33,10 @@ class RowReader {
     // Returns false on a fatal error (then error() says what, naming the file and line).
     bool line(std::string_view l, std::uint64_t no);
 
+    // Capacity for about `rows` rows in every column read so far (the streaming loader's
+    // estimate from the file size), so that the columns do not grow by doubling.
+    void reserve(std::size_t rows);
+
     // A warning, counted against kMaxListed.
     void warn(std::string w);
     // Appends "N more problem(s) not listed" when some were held back.
