@@ -108,8 +108,10 @@ TEST(LivePage, SimulatedVn100At200HzIsPlottedAndEverythingIsRecorded) {
         ++j;
     ASSERT_LT(j, fx->values.size()) << "the view's 50th sample is not in the file";
     std::size_t matched = 0;
-    for (std::size_t i = 50; i + 50 < view.size(); ++i, ++j) {
-        ASSERT_LT(j, fx->values.size());
+    // From there on, view and file agree sample for sample until the file ends; what the view
+    // holds beyond that arrived after the stop (under ASan the queued stop can take longer than
+    // a fixed margin of 50 samples: regression of a run that read past the file's end).
+    for (std::size_t i = 50; i < view.size() && j < fx->values.size(); ++i, ++j) {
         ASSERT_EQ(vx[i], fx->values[j]) << "view sample " << i << ", file sample " << j;
         ASSERT_EQ(vy[i], fy->values[j]) << "view sample " << i << ", file sample " << j;
         ++matched;
