@@ -61,6 +61,13 @@ struct PtyRig {
     QString port() const { return QString::fromStdString(dev->path()); }
 };
 
+// Opens `port` at 115200 baud and waits until the link streams (or reports an error).
+inline bool openAndStream(Link& link, Recorder& rec, const QString& port) {
+    link.open(port, 115200);
+    return waitUntil([&] { return rec.streaming() || !rec.errors.empty(); }, 8000) &&
+           rec.streaming();
+}
+
 // The data records (Line records and the bytes of Bytes records) and markers of a session file.
 struct FileContents {
     std::vector<std::string> lines;  // Line records (without CR LF)

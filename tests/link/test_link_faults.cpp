@@ -24,12 +24,6 @@ sim::SimOptions simWith(const std::string& faults, double rate_hz = 50) {
     return o;
 }
 
-bool openAndStream(Link& link, Recorder& rec, const QString& port) {
-    link.open(port, 115200);
-    return waitUntil([&] { return rec.streaming() || !rec.errors.empty(); }, 8000) &&
-           rec.streaming();
-}
-
 }  // namespace
 
 TEST(LinkFaults, GarbageAndBadChecksumsAreCountedSkippedAndRecorded) {

@@ -25,12 +25,6 @@ sim::SimOptions sim50(const std::string& faults = "", std::uint8_t crc16_code = 
     return o;
 }
 
-bool openAndStream(Link& link, Recorder& rec, const QString& port) {
-    link.open(port, 115200);
-    return waitUntil([&] { return rec.streaming() || !rec.errors.empty(); }, 8000) &&
-           rec.streaming();
-}
-
 // The count field of an emitted "$VN...,T<n>*hh" line, or -1.
 long long countOf(const std::string& line) {
     protocol::Sample s;

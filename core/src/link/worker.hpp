@@ -106,6 +106,8 @@ class Worker : public QObject {
     // Register 30's SerialChecksum, verified by the checksum width of the unit's next reply.
     bool switchChecksum(protocol::ChecksumMode mode);
     bool writeSerialCount(std::uint8_t count);
+    // Reads register 30 into `cpc`; false (error emitted, naming `purpose`) when it cannot.
+    bool readCommControl(const char* purpose, protocol::CommProtocolControl& cpc);
     // While the device is away (unplug, port error) the session file is closed cleanly
     // (suspendRecording) and reopened for appending when it is back (resumeRecording): one
     // session, "#END" then "#RESUME" in the file, and GAP markers on either side.

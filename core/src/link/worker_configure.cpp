@@ -39,13 +39,16 @@ bool Worker::writeAndConfirm(const std::string& what, const std::string& line) {
     return false;
 }
 
+bool Worker::readCommControl(const char* purpose, protocol::CommProtocolControl& cpc) {
+    const Outcome o = readRegister(protocol::reg::CommunicationProtocolControl);
+    if (o.ok() && protocol::parse_comm_protocol_control(o.payload, cpc)) return true;
+    emit errorOccurred(commandError(std::string("reading register 30 (") + purpose + ")", o));
+    return false;
+}
+
 bool Worker::writeSerialCount(std::uint8_t count) {
-    Outcome o = readRegister(protocol::reg::CommunicationProtocolControl);
     protocol::CommProtocolControl cpc;
-    if (!o.ok() || !protocol::parse_comm_protocol_control(o.payload, cpc)) {
-        emit errorOccurred(commandError("reading register 30 (serial count)", o));
-        return false;
-    }
+    if (!readCommControl("serial count", cpc)) return false;
     cpc.serial_count = count;
     std::string err;
     const auto v = protocol::format_comm_protocol_control(cpc, &err);
@@ -63,12 +66,9 @@ bool Worker::writeSerialCount(std::uint8_t count) {
 bool Worker::switchChecksum(protocol::ChecksumMode mode) {
     using protocol::ChecksumMode;
     const char* what = "setting the checksum (register 30)";
-    Outcome o = readRegister(protocol::reg::CommunicationProtocolControl);
     protocol::CommProtocolControl cpc;
-    if (!o.ok() || !protocol::parse_comm_protocol_control(o.payload, cpc)) {
-        emit errorOccurred(commandError("reading register 30 (checksum mode)", o));
-        return false;
-    }
+    if (!readCommControl("checksum mode", cpc)) return false;
+    Outcome o;
     // SerialChecksum: 1 = 8-bit. CRC-16 is 2 per VNPL/UM004 and 3 per VNSDK, and which one a
     // given firmware takes is unverified: try 2, then 3, and believe only the unit's replies.
     std::vector<std::uint8_t> candidates{1};
