@@ -17,6 +17,7 @@ option(IMUWB_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ImuwbCompilerOptions)
+include(ImuwbPch)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -24,6 +25,16 @@ find_package(Threads REQUIRED)
 
 # Install directories (CMAKE_INSTALL_DATADIR, ...) for every folder's install rules.
 include(GNUInstallDirs)
+
+# The build tree lays out the program's data as the package installs it, beside app/:
+# build/<preset>/share/imu-workbench/{datasheets,samples} (imuwb/common/data_dir.hpp), so that no
+# build-machine path is compiled into a binary.
+set(IMUWB_BUILD_DATA_DIR ${CMAKE_BINARY_DIR}/share/imu-workbench)
+file(GLOB imuwb_datasheet_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/resources/datasheets/*.json)
+foreach(f ${imuwb_datasheet_files})
+  get_filename_component(n ${f} NAME)
+  configure_file(${f} ${IMUWB_BUILD_DATA_DIR}/datasheets/${n} COPYONLY)
+endforeach()
 add_subdirectory(core)
 add_subdirectory(ui/render)  # QtGui-only drawing (report, plot export); the CLI's report uses it
 if(IMUWB_BUILD_GUI)
@@ -38,7 +49,6 @@ if(IMUWB_BUILD_TESTS)
 endif()
 
 # Datasheet profiles, found at run time in <prefix>/share/imu-workbench/datasheets.
-include(GNUInstallDirs)
 install(DIRECTORY resources/datasheets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/imu-workbench/datasheets
         FILES_MATCHING PATTERN "*.json")
 

@@ -29,7 +29,13 @@ if(IMUWB_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Eigen produces -Wmaybe-uninitialized false positives on GCC 12 at -O2.
+# Eigen produces -Wmaybe-uninitialized false positives on GCC 12 at -O2. GCC 12's inlined
+# std::string copies give -Warray-bounds / -Wrestrict / -Wstringop-overflow false positives (GCC
+# bugs 105329, 105651), seen here once libstdc++ comes from the precompiled header.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(imuwb_warnings INTERFACE -Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(imuwb_warnings INTERFACE -Wno-array-bounds -Wno-restrict
+                                                    -Wno-stringop-overflow)
+  endif()
 endif()

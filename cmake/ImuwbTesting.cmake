@@ -23,11 +23,16 @@ function(imuwb_add_test)
   if(T_QT)
     target_compile_definitions(${T_NAME} PRIVATE IMUWB_QT_TEST=1)
   endif()
+  # -fPIC for every test: Qt demands it of those that link Qt, and one flag set for all lets them
+  # share one precompiled header (cmake/ImuwbPch.cmake).
+  target_compile_options(${T_NAME} PRIVATE -fPIC)
+  imuwb_use_pch(${T_NAME} test)
   if(T_LABEL STREQUAL "threads")  # the ThreadSanitizer run builds and runs exactly these
     set_property(GLOBAL APPEND PROPERTY IMUWB_THREADED_TESTS ${T_NAME})
   endif()
   gtest_discover_tests(${T_NAME}
     DISCOVERY_TIMEOUT 60
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+               ENVIRONMENT "IMUWB_DATA_DIR=${IMUWB_BUILD_DATA_DIR}")
 endfunction()

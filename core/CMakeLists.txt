@@ -18,12 +18,16 @@ function(imuwb_core_library name)
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(imuwb_${name} PUBLIC imuwb_common ${L_DEPS} PRIVATE imuwb_warnings)
   set_target_properties(imuwb_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  imuwb_use_pch(imuwb_${name} core)
 endfunction()
 
 add_library(imuwb_common INTERFACE)
 target_include_directories(imuwb_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(imuwb_common INTERFACE IMUWB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(imuwb_common INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+if(IMUWB_PCH)
+  imuwb_pch_owner(imuwb_pch_core PIC HEADERS ${IMUWB_PCH_CORE} LIBS imuwb_common)
+endif()
 
 imuwb_core_library(protocol)
 imuwb_core_library(analysis DEPS Threads::Threads)
@@ -71,6 +75,7 @@ if(link_srcs)
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(imuwb_link PUBLIC imuwb_common imuwb_protocol imuwb_session imuwb_sim
                                           Qt6::Core Qt6::SerialPort PRIVATE imuwb_warnings)
+  imuwb_own_pch(imuwb_link ${IMUWB_PCH_QTCORE} <QSerialPort>)
 else()
   add_library(imuwb_link INTERFACE)
   target_link_libraries(imuwb_link INTERFACE imuwb_common imuwb_protocol imuwb_session imuwb_sim
@@ -81,3 +86,7 @@ endif()
 add_library(imuwb_core INTERFACE)
 target_link_libraries(imuwb_core INTERFACE imuwb_protocol imuwb_analysis imuwb_noise imuwb_session
                                            imuwb_io imuwb_pipeline imuwb_sim imuwb_calib)
+
+# pty_speed.cpp includes <asm/termbits.h> (termios2, for any baud), which cannot share a
+# translation unit with <termios.h>: it is compiled on its own in a unity build.
+set_source_files_properties(src/sim/pty_speed.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

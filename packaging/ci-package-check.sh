@@ -46,16 +46,49 @@ cp "$deb" "$work/"
 "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y "$work/$(basename "$deb")" \
   || fail "apt-get install"
 
+# The installed package must stand alone: the build and source trees go out of the way (renamed,
+# put back on exit), so that a path compiled in from the build machine cannot be what works.
+away=()
+put_back() {
+  for pair in "${away[@]}"; do mv "${pair#*|}" "${pair%%|*}"; done
+  rm -rf "$work"
+}
+trap put_back EXIT
+hide() {
+  local d=$1
+  [ -e "$d" ] || return 0
+  mv "$d" "$d.moved-by-package-check"
+  away+=("$d|$d.moved-by-package-check")
+}
+step "build and source trees moved out of the way"
+hide "$build_dir"
+hide "$src_dir"
+cd /
+
 step "installed imuwb --version"
 version=$(/usr/bin/imuwb --version) || fail "imuwb --version"
 echo "$version"
 case "$version" in "imuwb "*) ;; *) fail "unexpected version text: $version" ;; esac
 
-step "headless imuwb report on a simulated session"
+step "installed imuwb simulate --out, analyze --datasheet vn100"
 /usr/bin/imuwb simulate --duration 600 --out "$work/sim.imuwb" || fail "imuwb simulate"
-env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM \
-  /usr/bin/imuwb report "$work/sim.imuwb" --datasheet vn100 --out "$work/sim.pdf" \
-  || fail "imuwb report (PDF)"
+/usr/bin/imuwb analyze "$work/sim.imuwb" --datasheet vn100 --json >"$work/analyze.json" \
+  || fail "imuwb analyze --datasheet vn100"
+grep -q '"VN-100"' "$work/analyze.json" || fail "imuwb analyze did not compare with the VN-100 datasheet"
+# The programs' constant data (.rodata; debug line tables may name the build tree, harmlessly).
+for exe in /usr/bin/imuwb /usr/bin/imu-workbench; do
+  objcopy --dump-section .rodata="$work/rodata" "$exe" "$work/exe.copy" || fail "objcopy $exe"
+  if strings "$work/rodata" | grep -F -e "$src_dir" -e "$build_dir"; then
+    fail "$exe has the build machine's source or build tree compiled in"
+  fi
+done
+
+step "headless imuwb report on a simulated session"
+env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM -u XDG_RUNTIME_DIR \
+  /usr/bin/imuwb report "$work/sim.imuwb" --datasheet vn100 --out "$work/sim.pdf" 2>"$work/report.err" \
+  || { cat "$work/report.err"; fail "imuwb report (PDF)"; }
+cat "$work/report.err"
+if grep -q 'XDG_RUNTIME_DIR' "$work/report.err"; then fail "headless imuwb report warns about XDG_RUNTIME_DIR"; fi
 env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM \
   /usr/bin/imuwb report "$work/sim.imuwb" --datasheet vn100 --out "$work/sim.html" \
   || fail "imuwb report (HTML)"
@@ -79,14 +112,19 @@ grep -q "application/x-imuwb-session" /usr/share/applications/mimeinfo.cache 2>/
   || echo "note: mimeinfo.cache not refreshed (desktop-file-utils trigger absent)"
 man -l /usr/share/man/man1/imuwb.1 >/dev/null 2>&1 || echo "note: man not installed, page not rendered"
 
-step "the installed GUI under Xvfb"
-xvfb-run -a -s "-screen 0 1280x800x24" sh -c '
-  env QT_QPA_PLATFORM=xcb /usr/bin/imu-workbench "$1" & pid=$!
-  sleep 6
+step "the installed GUI under Xvfb, on its embedded default (simulated VN-100, bundled sample)"
+# With no file given it opens the bundled sample session from /usr/share/imu-workbench/samples
+# and says so on stderr ("imu-workbench: opened PATH").
+HOME="$work/home" xvfb-run -a -s "-screen 0 1280x800x24" sh -c '
+  env QT_QPA_PLATFORM=xcb /usr/bin/imu-workbench 2>"$1/gui.err" & pid=$!
+  sleep 8
   if kill -0 "$pid" 2>/dev/null; then
-    kill "$pid"; wait "$pid" 2>/dev/null || true; echo "imu-workbench was alive after 6 s"; exit 0
+    kill "$pid"; wait "$pid" 2>/dev/null || true; echo "imu-workbench was alive after 8 s"; exit 0
   fi
-  wait "$pid"; echo "imu-workbench exited early with status $?"; exit 1' sh "$work/sim.imuwb" \
-  || fail "the GUI did not stay up under Xvfb"
+  wait "$pid"; echo "imu-workbench exited early with status $?"; exit 1' sh "$work" \
+  || { cat "$work/gui.err"; fail "the GUI did not stay up under Xvfb"; }
+cat "$work/gui.err"
+grep -qF "opened /usr/share/imu-workbench/samples/vn100-stationary-1h-40hz.imuwb" "$work/gui.err" \
+  || fail "the installed GUI did not open its bundled sample session"
 
 step "all package checks passed"

@@ -14,7 +14,7 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev socat
   # Qt 6 (workstation, serial link)
-  qt6-base-dev qt6-charts-dev qt6-serialport-dev qt6-svg-dev libgl1-mesa-dev
+  qt6-base-dev qt6-charts-dev qt6-serialport-dev qt6-svg-dev libgl1-mesa-dev libqt6opengl6-dev
   # file formats
   libmatio-dev libsqlite3-dev libzstd-dev liblz4-dev
   librosbag-storage-dev libroscpp-core-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev
@@ -22,7 +22,7 @@ packages=(
   # real ROS bags written in tests
   python3 python3-rosbag python3-sensor-msgs
   # GUI and report checks, packaging
-  xvfb x11-utils imagemagick poppler-utils appstream desktop-file-utils dpkg-dev file
+  xvfb xauth x11-utils imagemagick poppler-utils appstream desktop-file-utils dpkg-dev file
   # a font for reports rendered on the offscreen platform; the MIME database for the package check
   fonts-dejavu-core shared-mime-info
 )

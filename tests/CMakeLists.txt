@@ -9,8 +9,13 @@ target_compile_definitions(imuwb_test_support PUBLIC
   IMUWB_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}"
   IMUWB_BINARY_DIR_DEFAULT="${CMAKE_BINARY_DIR}")
 
+if(IMUWB_PCH)
+  imuwb_pch_owner(imuwb_pch_test HEADERS ${IMUWB_PCH_CORE} <gtest/gtest.h> LIBS imuwb_common GTest::gtest
+                  OPTIONS -fPIC)
+endif()
+
 foreach(area protocol analysis noise session bag1 bag2 matlab io pipeline sim link calib render
-             cli ui fuzz bench)
+             cli ui docs fuzz bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

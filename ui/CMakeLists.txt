@@ -10,3 +10,4 @@ target_include_directories(imuwb_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(imuwb_ui PUBLIC imuwb_core imuwb_link imuwb_render Qt6::Widgets Qt6::Charts Qt6::Concurrent
                                Qt6::Svg PRIVATE imuwb_warnings)
+imuwb_own_pch(imuwb_ui ${IMUWB_PCH_QTWIDGETS})

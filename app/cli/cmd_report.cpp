@@ -2,7 +2,11 @@
 #include <QCoreApplication>
 #include <QGuiApplication>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -54,10 +58,25 @@ class GuiContext {
             return;
         }
         if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+        ensure_runtime_dir();
         app_ = std::make_unique<QGuiApplication>(argc_, argv_);
     }
 
   private:
+    // A headless machine (CI, ssh, a container) has no login session, so no XDG_RUNTIME_DIR, and
+    // Qt warns on every run ("QStandardPaths: XDG_RUNTIME_DIR not set"). Give it a private one,
+    // as a login would: /tmp/imuwb-runtime-UID, mode 0700, owned by us.
+    static void ensure_runtime_dir() {
+        if (!qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) return;
+        const std::string dir = "/tmp/imuwb-runtime-" + std::to_string(::getuid());
+        if (::mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST) return;
+        struct stat st {};
+        if (::lstat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || st.st_uid != ::getuid())
+            return;  // not ours: leave it to Qt (which then warns)
+        if ((st.st_mode & 0777) != 0700) ::chmod(dir.c_str(), 0700);
+        qputenv("XDG_RUNTIME_DIR", QByteArray::fromStdString(dir));
+    }
+
     int argc_ = 1;
     char name_[8] = "imuwb";
     char* argv_[2] = {name_, nullptr};

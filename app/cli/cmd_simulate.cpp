@@ -27,7 +27,8 @@ const char* const kSimulateUsage =
     "in simulated time (byte-identical for the same options), as fast as possible.\n\n"
     "  --link PATH        also create a symbolic link PATH to the pseudo-terminal\n"
     "  --rate HZ          async output rate at power-up (1 2 4 5 10 20 25 40 50 100 200; 40)\n"
-    "  --baud B           serial rate at power-up (9600 ... 921600; 115200)\n"
+    "  --baud B           serial rate at power-up (9600 ... 921600; default: 115200, or the\n"
+    "                     slowest higher rate that carries the output, printed)\n"
     "  --type T           async output type (YPR QTN QMR MAG ACC GYR MAR YMR YBA YIA IMU DTV\n"
     "                     or OFF; YMR)\n"
     "  --profile NAME     datasheet profile for the noise figures (vn100)\n"
@@ -68,9 +69,10 @@ int cmd_simulate(const std::vector<std::string>& argv, Io& io) {
     sim::SimOptions opts;
     opts.profile = args.value_or("profile", "vn100");
     if (auto r = args.number("rate")) opts.rate_hz = *r;
-    if (auto b = args.number("baud")) {
-        if (*b < 0 || *b > 4e9) throw std::invalid_argument("--baud: out of range");
-        opts.baud = static_cast<std::uint32_t>(*b);
+    const auto baud = args.number("baud");
+    if (baud) {
+        if (*baud < 0 || *baud > 4e9) throw std::invalid_argument("--baud: out of range");
+        opts.baud = static_cast<std::uint32_t>(*baud);
     }
     opts.async_type = args.value_or("type", "YMR");
     if (auto s = args.number("seed")) {
@@ -87,6 +89,16 @@ int cmd_simulate(const std::vector<std::string>& argv, Io& io) {
         auto m = sim::noise_model_for_profile(opts.profile);
         sim::apply_overrides(m, *n);
         opts.model = m;
+    }
+    // No --baud: the slowest standard rate from the factory 115200 up that carries the output
+    // (YMR at 200 Hz needs 460800), said on the first line printed.
+    std::string baud_note;
+    if (!baud) {
+        if (const auto b = sim::slowest_fitting_baud(opts); b != 0 && b != opts.baud) {
+            baud_note = " (chosen: 115200 does not carry " + opts.async_type + " at " +
+                        num(opts.rate_hz) + " Hz; give --baud to choose)";
+            opts.baud = b;
+        }
     }
     { sim::VirtualVn100 check(opts); }  // bad options are usage errors (exit 2), named clearly
     const auto duration = args.number("duration");
@@ -124,7 +136,8 @@ int cmd_simulate(const std::vector<std::string>& argv, Io& io) {
     io.out << dev.with_device([](sim::VirtualVn100& d) {
         return d.model() + " serial " + d.serial_number() + ", " + d.async_type() + " at " +
                num(d.async_rate_hz()) + " Hz, " + std::to_string(d.baud()) + " baud";
-    }) << "\n";
+    }) << baud_note
+           << "\n";
     io.out << "pty: " << dev.slave_path() << "\n";
     if (link) io.out << "link: " << link->string() << "\n";
     io.out << "ready" << std::endl;

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_data.hpp"
+
 namespace imuwb::bag1::test {
 
 // Empty when /usr/bin/python3 with `import rosbag, sensor_msgs.msg` works, else why not.
@@ -28,4 +30,4 @@ const std::vector<double>& column(const session::Session& s, std::string_view na
 
 #define IMUWB_REQUIRE_PYTHON_ROSBAG()                                                       \
     if (const std::string why = ::imuwb::bag1::test::python_rosbag_missing(); !why.empty()) \
-    GTEST_SKIP() << why
+    IMUWB_MISSING_PREREQUISITE(why)

@@ -309,7 +309,7 @@ TEST(Bag2Mcap, FuzzSeedsWrittenByAnIndependentWriterLoad) {
     // tests/fuzz/corpus/bag2_mcap: written with Python's struct module and the zstd / lz4 command
     // line tools; 3 vn_driver/msg/Vectornav messages with a raw line each.
     const auto dir = imuwb::test::source_dir() / "tests/fuzz/corpus/bag2_mcap";
-    if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not found";
+    ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir << " is committed";
     int files = 0;
     for (const char* name :
          {"unchunked.mcap", "chunk_none.mcap", "chunk_zstd.mcap", "chunk_lz4.mcap"}) {

@@ -4,6 +4,7 @@
 // paths run too. Exit status 0 when every input was processed (a crash fails the test).
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -49,6 +50,12 @@ int main(int argc, char** argv) {
                 ++files;
             }
         } else {
+            // Under CI (CI=true) every input folder must be there (tests/support/test_data.hpp).
+            const char* ci = std::getenv("CI");
+            if (ci && std::string(ci) == "true") {
+                std::printf("error: %s not found (required under CI)\n", arg.c_str());
+                return 1;
+            }
             std::printf("note: %s not found, skipped\n", arg.c_str());
         }
     }

@@ -133,10 +133,47 @@ TEST(Datasheet, DefaultFoldersIncludeSourceTreeUserFolderAndEnvironment) {
     };
     EXPECT_TRUE(has(cfg / "imu-workbench" / "datasheets"));
     EXPECT_TRUE(has("/tmp/imuwb-a"));
-    EXPECT_TRUE(has("/opt/imuwb/bin/../share/imu-workbench/datasheets"));
-    EXPECT_FALSE(source_datasheet_dir().empty());
-    EXPECT_TRUE(has(source_datasheet_dir()));
+    // The program's own profiles: $IMUWB_DATA_DIR (CTest sets it) first, lowest priority.
+    ASSERT_NE(std::getenv("IMUWB_DATA_DIR"), nullptr);
+    EXPECT_EQ(dirs.front(), std::filesystem::path(std::getenv("IMUWB_DATA_DIR")) / "datasheets");
     EXPECT_EQ(dirs.back(), std::filesystem::path("/tmp/imuwb-b"));  // highest priority last
+}
+
+// No build-machine path is compiled in: without $IMUWB_DATA_DIR the profiles are found beside the
+// executable as the package lays them out (<prefix>/bin -> <prefix>/share/imu-workbench), else
+// in /usr/share/imu-workbench.
+TEST(Datasheet, ProgramProfilesAreFoundBesideTheExecutableOrInUsrShare) {
+    namespace fs = std::filesystem;
+    const std::string saved = std::getenv("IMUWB_DATA_DIR") ? std::getenv("IMUWB_DATA_DIR") : "";
+    ::unsetenv("IMUWB_DATA_DIR");
+    const fs::path prefix = imuwb::test::scratch_dir("noise_datasheet_prefix");
+    fs::create_directories(prefix / "bin");
+    fs::create_directories(prefix / "share/imu-workbench/datasheets");
+    const auto beside = default_datasheet_dirs(prefix / "bin");
+    const auto bare = default_datasheet_dirs(prefix / "nothing-here" / "bin");
+    if (!saved.empty()) ::setenv("IMUWB_DATA_DIR", saved.c_str(), 1);
+    EXPECT_EQ(beside.front(), prefix / "share/imu-workbench/datasheets");
+    EXPECT_EQ(bare.front(), fs::path("/usr/share/imu-workbench/datasheets"));
+    for (const auto& d : bare)
+        EXPECT_EQ(d.string().find(imuwb::test::source_dir().string() + "/resources"),
+                  std::string::npos)
+            << d;
+}
+
+// The build tree's share/imu-workbench/datasheets is the source's resources/datasheets.
+TEST(Datasheet, BuildTreeCarriesTheShippedProfiles) {
+    namespace fs = std::filesystem;
+    ASSERT_NE(std::getenv("IMUWB_DATA_DIR"), nullptr);
+    const fs::path built = fs::path(std::getenv("IMUWB_DATA_DIR")) / "datasheets";
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(shipped())) {
+        if (e.path().extension() != ".json") continue;
+        SCOPED_TRACE(e.path().filename().string());
+        EXPECT_EQ(imuwb::test::read_file(built / e.path().filename()),
+                  imuwb::test::read_file(e.path()));
+        ++n;
+    }
+    EXPECT_GE(n, 3);
 }
 
 TEST(Datasheet, CompareGivesRatioVerdictAndBothUnits) {
@@ -207,7 +244,7 @@ TEST(Datasheet, CompareGivesRatioVerdictAndBothUnits) {
 
 // Regression: `--datasheet vn100` found nothing because the model is spelled "VN-100".
 TEST(DatasheetLibrary, FindIgnoresCaseAndPunctuationAndAcceptsTheFileStem) {
-    const auto lib = imuwb::noise::load_datasheets({imuwb::noise::source_datasheet_dir()});
+    const auto lib = imuwb::noise::load_datasheets({shipped()});
     ASSERT_NE(lib.find("VN-100"), nullptr);
     EXPECT_EQ(lib.find("vn100"), lib.find("VN-100"));
     EXPECT_EQ(lib.find("Vn_100"), lib.find("VN-100"));

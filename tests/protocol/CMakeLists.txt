@@ -21,3 +21,7 @@ imuwb_add_test(NAME test_protocol_framer_cli
   SOURCES test_framer_cli.cpp
   LIBS imuwb_cli
   LABEL protocol)
+
+# These files keep helpers of the same names as their neighbours' in their anonymous namespaces:
+# each is its own translation unit in a unity build (cmake/ImuwbPch.cmake).
+set_source_files_properties(test_binary.cpp test_framer_properties.cpp test_capture_summary.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

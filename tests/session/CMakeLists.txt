@@ -12,3 +12,7 @@ target_compile_definitions(test_session_kill PRIVATE
   IMUWB_WRITER_HELPER="$<TARGET_FILE:session_writer_helper>")
 imuwb_add_test(NAME test_session_writer_threads SOURCES test_writer_threads.cpp LIBS imuwb_session
                LABEL threads)
+
+# These files keep helpers of the same names as their neighbours' in their anonymous namespaces:
+# each is its own translation unit in a unity build (cmake/ImuwbPch.cmake).
+set_source_files_properties(test_resume.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

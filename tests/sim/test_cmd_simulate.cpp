@@ -57,9 +57,14 @@ TEST(SimCli, ClearErrors) {
     auto r = run({"simulate", "--out", "x.imuwb"});
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("--duration"), std::string::npos) << r.err;
-    r = run({"simulate", "--duration", "1", "--rate", "100", "--out", "x.imuwb"});
+    // A baud that cannot carry the output is refused, naming it; with no --baud the simulator
+    // picks the slowest standard rate that does (SlowestFittingBaudIsTheFirstTheUnitAccepts).
+    r = run(
+        {"simulate", "--duration", "1", "--rate", "100", "--baud", "115200", "--out", "x.imuwb"});
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("115200"), std::string::npos) << r.err;
+    r = run({"simulate", "--duration", "1", "--rate", "100", "--out", "x.imuwb"});
+    EXPECT_EQ(r.code, 0) << r.err;
     r = run({"simulate", "--faults", "flood=1", "--duration", "1"});
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("flood"), std::string::npos) << r.err;

@@ -1,5 +1,7 @@
 // The virtual VN-100's command/reply table: every $VNERR case, both checksum modes and 'XX',
 // register round trips, pause/resume, save/reset/restore factory.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "imuwb/protocol/ascii.hpp"
@@ -312,4 +314,32 @@ TEST(SimCommands, BadOptionsAreRejectedClearly) {
     o = {};
     o.profile = "no-such-imu";
     EXPECT_THROW(VirtualVn100{o}, std::invalid_argument);
+}
+
+// `imuwb simulate` without --baud: the slowest standard rate from the factory 115200 up that the
+// unit itself accepts for the output (the one below it is refused), 0 when none carries it.
+TEST(SimCommands, SlowestFittingBaudIsTheFirstTheUnitAccepts) {
+    for (const double rate : {1.0, 40.0, 100.0, 200.0}) {
+        SCOPED_TRACE(rate);
+        SimOptions o;
+        o.rate_hz = rate;
+        const std::uint32_t b = slowest_fitting_baud(o);
+        ASSERT_NE(b, 0u);
+        ASSERT_GE(b, 115200u);
+        o.baud = b;
+        EXPECT_NO_THROW(VirtualVn100{o});
+        const auto it = std::find(p::kBaudRates.begin(), p::kBaudRates.end(), b);
+        ASSERT_NE(it, p::kBaudRates.end());
+        if (b > 115200u) {
+            o.baud = *(it - 1);
+            EXPECT_THROW(VirtualVn100{o}, std::invalid_argument);
+        }
+    }
+    SimOptions fast;
+    fast.rate_hz = 200;
+    EXPECT_GT(slowest_fitting_baud(fast), 115200u);  // the README's `--rate 200` example
+    EXPECT_EQ(slowest_fitting_baud(fast, 9600), slowest_fitting_baud(fast));
+    SimOptions slow;
+    slow.rate_hz = 1;
+    EXPECT_LT(slowest_fitting_baud(slow, 9600), 115200u);
 }

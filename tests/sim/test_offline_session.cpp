@@ -118,12 +118,12 @@ TEST(SimOffline, SampleSessionPathHonoursTheEnvironment) {
     EXPECT_EQ(sample_session_path(), f);
     ::unsetenv("IMUWB_SAMPLE_SESSION");
     // The build tree's sample (made by the imuwb_sample_session target) when it exists.
-    const fs::path built = imuwb::test::binary_dir() / "samples" / kSampleSessionName;
-    const bool installed =
-        fs::exists(fs::path("/usr/share/imu-workbench/samples") / kSampleSessionName);
-    if (fs::exists(built) && !installed) {
-        EXPECT_EQ(sample_session_path(), built);
-    }
+    // CTest's $IMUWB_DATA_DIR is the build tree's share/imu-workbench.
+    const fs::path built =
+        imuwb::test::binary_dir() / "share/imu-workbench/samples" / kSampleSessionName;
+    ASSERT_TRUE(fs::exists(built)) << built;
+    EXPECT_EQ(sample_session_path(), built);
+    ::unsetenv("IMUWB_DATA_DIR");
     // An installed layout next to an executable.
     const fs::path prefix = dir / "prefix";
     fs::create_directories(prefix / "bin");
@@ -131,4 +131,5 @@ TEST(SimOffline, SampleSessionPathHonoursTheEnvironment) {
     fs::copy_file(f, prefix / "share/imu-workbench/samples" / kSampleSessionName);
     EXPECT_EQ(sample_session_path(prefix / "bin"),
               prefix / "share/imu-workbench/samples" / kSampleSessionName);
+    ::setenv("IMUWB_DATA_DIR", (imuwb::test::binary_dir() / "share/imu-workbench").c_str(), 1);
 }

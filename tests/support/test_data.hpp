@@ -1,5 +1,6 @@
 #pragma once
-// Where tests find the shared third-party recordings, and a clear skip when they are absent.
+// Where tests find the shared third-party recordings, and a clear skip (a failure under CI) when
+// they are absent.
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -47,10 +48,32 @@ std::string read_file(const std::filesystem::path& p);
 
 }  // namespace imuwb::test
 
-// Skips the current test with a message naming the missing file.
-#define IMUWB_REQUIRE_SHARED(var, relpath)                                                  \
-    const std::filesystem::path var = ::imuwb::test::shared_data_dir() / (relpath);         \
-    if (::imuwb::test::shared_data_dir().empty() || !std::filesystem::exists(var))          \
-    GTEST_SKIP() << "shared data file " << (relpath)                                        \
-                 << " not found (set IMUWB_SHARED_DATA or place ../shared/data beside the " \
-                    "source tree)"
+namespace imuwb::test {
+// True under CI (CI=true, as .ci/run is started) or with IMUWB_REQUIRE_ALL=1: then a test whose
+// file or tool is missing fails instead of skipping, so a missing install step or data folder
+// cannot pass as "100% tests passed".
+inline bool missing_is_failure() {
+    const char* ci = std::getenv("CI");
+    const char* all = std::getenv("IMUWB_REQUIRE_ALL");
+    return (ci && std::string(ci) == "true") || (all && std::string(all) == "1");
+}
+}  // namespace imuwb::test
+
+// Ends the current test for a missing prerequisite, `why` streamed into the message: a skip on a
+// developer's machine, a failure under CI (missing_is_failure).
+#define IMUWB_MISSING_PREREQUISITE(why)                                                    \
+    do {                                                                                   \
+        if (::imuwb::test::missing_is_failure())                                           \
+            GTEST_FAIL() << why << " (required under CI: CI=true or IMUWB_REQUIRE_ALL=1)"; \
+        else                                                                               \
+            GTEST_SKIP() << why;                                                           \
+    } while (false)
+
+// Ends the current test, naming the missing shared data file (IMUWB_MISSING_PREREQUISITE).
+#define IMUWB_REQUIRE_SHARED(var, relpath)                                          \
+    const std::filesystem::path var = ::imuwb::test::shared_data_dir() / (relpath); \
+    if (::imuwb::test::shared_data_dir().empty() || !std::filesystem::exists(var))  \
+    IMUWB_MISSING_PREREQUISITE("shared data file "                                  \
+                               << (relpath)                                         \
+                               << " not found (set IMUWB_SHARED_DATA or place "     \
+                                  "../shared/data beside the source tree)")

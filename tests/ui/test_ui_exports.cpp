@@ -48,8 +48,9 @@ class Exports : public ::testing::Test {
         const auto data = imuwb::test::shared_data_dir();
         file_ = data.empty() ? std::filesystem::path() : data / "ros1-bag-custom-msg/nitin.bag";
         if (file_.empty() || !std::filesystem::exists(file_))
-            GTEST_SKIP() << "shared data file ros1-bag-custom-msg/nitin.bag not found (set "
-                            "IMUWB_SHARED_DATA or place ../shared/data beside the source tree)";
+            IMUWB_MISSING_PREREQUISITE(
+                "shared data file ros1-bag-custom-msg/nitin.bag not found (set "
+                "IMUWB_SHARED_DATA or place ../shared/data beside the source tree)");
         imuwb::ui::WindowOptions o;
         o.live = false;
         o.confirm_close = false;
@@ -225,7 +226,8 @@ std::string pdf_text(const std::filesystem::path& pdf) {
     if (FILE* p = popen(cmd.c_str(), "r")) {
         char buf[4096];
         std::size_t n;
-        while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+        while ((n = fread(buf, 1, sizeof buf, p)) > 0)
+            out.append(buf, n);
         pclose(p);
     }
     return out;
@@ -236,7 +238,7 @@ std::string pdf_text(const std::filesystem::path& pdf) {
 TEST_F(Exports, ReportFromTheWindowIsTheCliReport) {
     ASSERT_EQ(w_->exportReport(out("report.pdf")), QString());
     const std::string text = pdf_text(dir_ / "report.pdf");
-    if (text.empty()) GTEST_SKIP() << "pdftotext (poppler-utils) is not installed";
+    if (text.empty()) IMUWB_MISSING_PREREQUISITE("pdftotext (poppler-utils) is not installed");
     for (const char* section : {"Session", "Noise parameters", "Allan"})
         EXPECT_NE(text.find(section), std::string::npos) << section;
     ASSERT_EQ(w_->exportReport(out("report.html")), QString());

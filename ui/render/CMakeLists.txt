@@ -11,6 +11,7 @@ if(render_srcs)
   target_include_directories(imuwb_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(imuwb_render PUBLIC imuwb_core Qt6::Gui Qt6::Svg PRIVATE imuwb_warnings)
+  imuwb_own_pch(imuwb_render ${IMUWB_PCH_QTGUI})
 else()
   add_library(imuwb_render INTERFACE)
   target_link_libraries(imuwb_render INTERFACE imuwb_core Qt6::Gui Qt6::Svg)

@@ -141,7 +141,7 @@ void MainWindow::openFile(const QString& path) {
 }
 
 bool MainWindow::openSampleSession() {
-    const auto p = sim::sample_session_path(QCoreApplication::applicationDirPath().toStdString());
+    const auto p = sim::sample_session_path();
     if (p.empty()) {
         status_->setText(tr("The bundled sample session (%1) is not installed.")
                              .arg(QString::fromLatin1(sim::kSampleSessionName)));
@@ -153,6 +153,8 @@ bool MainWindow::openSampleSession() {
 
 void MainWindow::onLoaded() {
     const auto s = doc_->session();
+    // One line on stderr per opened file (the package check reads it; a user's terminal shows it).
+    qInfo("imu-workbench: opened %s", qUtf8Printable(doc_->path()));
     addRecent(doc_->path());
     setWindowTitle(tr("%1 - IMU Workbench").arg(QFileInfo(doc_->path()).fileName()));
     overview_->setSession(s);

@@ -7,6 +7,8 @@
 #include <set>
 
 #include "imuwb/noise/datasheet.hpp"
+
+#include "imuwb/common/data_dir.hpp"
 #include "imuwb/noise/units.hpp"
 
 namespace imuwb::noise {
@@ -292,22 +294,10 @@ DatasheetLibrary load_datasheets(const std::vector<std::filesystem::path>& dirs)
     return lib;
 }
 
-std::filesystem::path source_datasheet_dir() {
-    // This file is core/src/noise/datasheet_load.cpp in the source tree.
-    const std::filesystem::path p = std::filesystem::path(__FILE__).parent_path() / ".." / ".." /
-                                    ".." / "resources" / "datasheets";
-    std::error_code ec;
-    if (!std::filesystem::is_directory(p, ec)) return {};
-    return std::filesystem::weakly_canonical(p, ec);
-}
-
 std::vector<std::filesystem::path> default_datasheet_dirs(const std::filesystem::path& exe_dir) {
     std::vector<std::filesystem::path> dirs;
     const std::filesystem::path rel = std::filesystem::path("imu-workbench") / "datasheets";
-    dirs.push_back(std::filesystem::path("/usr/share") / rel);
-    dirs.push_back(std::filesystem::path("/usr/local/share") / rel);
-    if (!exe_dir.empty()) dirs.push_back(exe_dir / ".." / "share" / rel);
-    if (auto src = source_datasheet_dir(); !src.empty()) dirs.push_back(src);
+    dirs.push_back(data_dir(exe_dir) / "datasheets");
     if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg && *xdg) {
         dirs.push_back(std::filesystem::path(xdg) / rel);
     } else if (const char* home = std::getenv("HOME"); home && *home) {

@@ -60,13 +60,13 @@ constexpr std::array<Atom, 36> kAtoms{{
     {"dps", kDeg, {2, 0, -2, 0}},           // deg/s
 }};
 
-struct Term {
+struct UnitTerm {
     double scale = 1.0;
     Dimension dim;
 };
 
-Term power(const Term& t, int twice_exp) {  // t^(twice_exp/2)
-    Term r;
+UnitTerm power(const UnitTerm& t, int twice_exp) {  // t^(twice_exp/2)
+    UnitTerm r;
     r.scale = std::pow(t.scale, twice_exp / 2.0);
     for (int i = 0; i < 4; ++i) {
         const int e = t.dim.twice[static_cast<std::size_t>(i)] * twice_exp;
@@ -76,8 +76,8 @@ Term power(const Term& t, int twice_exp) {  // t^(twice_exp/2)
     return r;
 }
 
-Term multiply(const Term& a, const Term& b, int sign) {
-    Term r;
+UnitTerm multiply(const UnitTerm& a, const UnitTerm& b, int sign) {
+    UnitTerm r;
     r.scale = sign > 0 ? a.scale * b.scale : a.scale / b.scale;
     for (std::size_t i = 0; i < 4; ++i)
         r.dim.twice[i] = a.dim.twice[i] + sign * b.dim.twice[i];
@@ -105,10 +105,10 @@ class Parser {
     Parser(std::string_view original, std::string text)
         : original_(original), s_(std::move(text)) {}
 
-    Term parse() {
+    UnitTerm parse() {
         skip_space();
         if (pos_ == s_.size()) fail("empty unit");
-        Term t = expr();
+        UnitTerm t = expr();
         skip_space();
         if (pos_ != s_.size()) fail("unexpected '" + std::string(1, s_[pos_]) + "'");
         return t;
@@ -128,8 +128,8 @@ class Parser {
         return pos_ < s_.size() && s_[pos_] == c;
     }
 
-    Term expr() {
-        Term t = factor();
+    UnitTerm expr() {
+        UnitTerm t = factor();
         for (;;) {
             skip_space();
             if (pos_ >= s_.size() || s_[pos_] == ')') return t;
@@ -144,10 +144,10 @@ class Parser {
         }
     }
 
-    Term factor() {
+    UnitTerm factor() {
         skip_space();
         if (pos_ >= s_.size()) fail("expected a unit");
-        Term base;
+        UnitTerm base;
         if (s_[pos_] == '(') {
             ++pos_;
             base = expr();
@@ -155,7 +155,7 @@ class Parser {
             ++pos_;
         } else if (s_.compare(pos_, 4, "sqrt") == 0) {
             pos_ += 4;
-            Term inner;
+            UnitTerm inner;
             if (at('(')) {
                 ++pos_;
                 inner = expr();
@@ -179,7 +179,7 @@ class Parser {
         return base;
     }
 
-    Term apply_exponent(const Term& base) {
+    UnitTerm apply_exponent(const UnitTerm& base) {
         skip_space();
         const std::size_t start = pos_;
         bool paren = false;
@@ -221,7 +221,7 @@ class Parser {
         return power(base, static_cast<int>(std::lround(twice)));
     }
 
-    Term atom() {
+    UnitTerm atom() {
         const std::size_t start = pos_;
         while (pos_ < s_.size() &&
                (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_'))
@@ -229,7 +229,7 @@ class Parser {
         const std::string name = s_.substr(start, pos_ - start);
         for (const auto& a : kAtoms) {
             if (name == a.name) {
-                Term t;
+                UnitTerm t;
                 t.scale = a.scale;
                 t.dim.twice = a.twice;
                 return t;
@@ -274,7 +274,7 @@ std::string Dimension::describe() const {
 Unit Unit::parse(std::string_view text) {
     const std::string t = trim(text);
     Parser p(text, normalise(t));
-    const Term term = p.parse();
+    const UnitTerm term = p.parse();
     return Unit{t, term.scale, term.dim};
 }
 

@@ -6,13 +6,12 @@
 
 #include "imuwb/protocol/line.hpp"
 #include "imuwb/protocol/number.hpp"
+#include "si_units.hpp"
 
 namespace imuwb::protocol {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kGaussToTesla = 1e-4;
-constexpr double kKpaToPa = 1e3;
+using namespace si;
 
 // One group of consecutive fields of a message and where it goes in Sample.
 enum class Slot : std::uint8_t {

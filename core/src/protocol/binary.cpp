@@ -7,13 +7,12 @@
 
 #include "imuwb/protocol/checksum.hpp"
 
+#include "si_units.hpp"
+
 namespace imuwb::protocol {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kGaussToTesla = 1e-4;
-constexpr double kKpaToPa = 1e3;
+using namespace si;
 
 // --- little-endian readers (memcpy: no aliasing or alignment UB) ---------------------------------
 std::uint32_t rd_u32(const std::uint8_t* p) noexcept {

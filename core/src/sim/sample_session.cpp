@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <system_error>
 
+#include "imuwb/common/data_dir.hpp"
+
 namespace imuwb::sim {
 
 std::filesystem::path sample_session_path(const std::filesystem::path& exe_dir) {
@@ -11,15 +13,8 @@ std::filesystem::path sample_session_path(const std::filesystem::path& exe_dir) 
     std::error_code ec;
     auto exists = [&ec](const fs::path& p) { return !p.empty() && fs::is_regular_file(p, ec); };
     if (const char* env = std::getenv("IMUWB_SAMPLE_SESSION"); env && exists(env)) return env;
-    const fs::path rel = fs::path("share") / "imu-workbench" / "samples" / kSampleSessionName;
-    if (!exe_dir.empty() && exists(exe_dir / ".." / rel))
-        return (exe_dir / ".." / rel).lexically_normal();
-    for (const char* prefix : {"/usr/local", "/usr"})
-        if (exists(fs::path(prefix) / rel)) return fs::path(prefix) / rel;
-#ifdef IMUWB_SAMPLE_SESSION_BUILD_PATH
-    if (exists(IMUWB_SAMPLE_SESSION_BUILD_PATH)) return IMUWB_SAMPLE_SESSION_BUILD_PATH;
-#endif
-    return {};
+    const fs::path p = data_dir(exe_dir) / "samples" / kSampleSessionName;
+    return exists(p) ? p : fs::path();
 }
 
 }  // namespace imuwb::sim

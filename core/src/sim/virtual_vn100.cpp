@@ -82,6 +82,20 @@ VirtualVn100::Impl::Impl(SimOptions o)
     realign_schedules();
 }
 
+std::uint32_t slowest_fitting_baud(SimOptions o, std::uint32_t from) {
+    for (const std::uint32_t b : protocol::kBaudRates) {
+        if (b < from) continue;
+        o.baud = b;
+        try {
+            const VirtualVn100 probe(o);
+            return b;
+        } catch (const std::invalid_argument&) {
+            // does not fit (or another bad option, which the caller's own construction names)
+        }
+    }
+    return 0;
+}
+
 ChecksumMode VirtualVn100::Impl::checksum_mode() const noexcept {
     return mode_of(cur.comm);
 }

@@ -19,12 +19,8 @@ using detail::sensor_groups;
 using detail::series_section;
 using detail::term_name;
 
-QString q(const std::string& s) {
-    return QString::fromStdString(s);
-}
-QString n(double v, int digits = 6) {
-    return format_number(v, digits);
-}
+using detail::n;
+using detail::q;
 QString count(std::uint64_t v) {
     return QString::number(v);
 }

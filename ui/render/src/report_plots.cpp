@@ -10,12 +10,8 @@
 namespace imuwb::render::detail {
 namespace {
 
-QString q(const std::string& s) {
-    return QString::fromStdString(s);
-}
-QString n(double v, int digits = 6) {
-    return format_number(v, digits);
-}
+using detail::n;
+using detail::q;
 
 }  // namespace
 

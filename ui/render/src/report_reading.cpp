@@ -14,9 +14,7 @@ using detail::customary;
 using detail::sensor_groups;
 using detail::term_name;
 
-QString q(const std::string& s) {
-    return QString::fromStdString(s);
-}
+using detail::q;
 
 // The comparison verdicts of one datasheet parameter over a sensor's axes.
 struct Compared {

@@ -5,13 +5,12 @@
 
 #include "imuwb/calib/calib.hpp"
 #include "imuwb/render/report.hpp"
+#include "report_text.hpp"
 
 namespace imuwb::render {
 namespace {
 
-QString q(const std::string& s) {
-    return QString::fromStdString(s);
-}
+using detail::q;
 
 // Largest over the axes of `prefix`: N or K (best estimate) or, for B, sigma_min.
 double largest(const pipeline::AnalysisReport& r, const char* prefix, noise::Term t) {

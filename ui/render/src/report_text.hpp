@@ -7,8 +7,17 @@
 
 #include "imuwb/noise/noise_params.hpp"
 #include "imuwb/pipeline/analyze.hpp"
+#include "imuwb/render/report.hpp"
 
 namespace imuwb::render::detail {
+
+// Text helpers of every report file: a std::string as QString, a number as the report prints it.
+inline QString q(const std::string& s) {
+    return QString::fromStdString(s);
+}
+inline QString n(double v, int digits = 6) {
+    return format_number(v, digits);
+}
 
 // "gyro", "accel", "mag" (the prefix of the channel name before '_'), or the whole name.
 std::string sensor_of(const std::string& channel);

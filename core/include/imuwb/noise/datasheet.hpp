@@ -83,14 +83,12 @@ struct DatasheetLibrary {
 DatasheetLibrary load_datasheets(const std::vector<std::filesystem::path>& dirs);
 
 // The standard search list, lowest priority first:
-//   <exe_dir>/../share/imu-workbench/datasheets, /usr/local/share/..., /usr/share/... (installed),
-//   the source tree's resources/datasheets (development builds),
+//   data_dir(exe_dir)/datasheets (imuwb/common/data_dir.hpp: the installed package's
+//   /usr/share/imu-workbench/datasheets, or the build tree's copy of resources/datasheets),
 //   $XDG_CONFIG_HOME/imu-workbench/datasheets (else ~/.config/imu-workbench/datasheets),
 //   then each folder of $IMUWB_DATASHEET_PATH (':'-separated).
 std::vector<std::filesystem::path> default_datasheet_dirs(
     const std::filesystem::path& exe_dir = {});
-// The source tree's resources/datasheets folder (empty when it does not exist).
-std::filesystem::path source_datasheet_dir();
 
 enum class Verdict { Within, Marginal, Outside, NotCompared };
 const char* to_string(Verdict v) noexcept;

@@ -7,9 +7,9 @@ namespace imuwb::sim {
 
 inline constexpr const char* kSampleSessionName = "vn100-stationary-1h-40hz.imuwb";
 
-// The first existing of: $IMUWB_SAMPLE_SESSION, <exe_dir>/../share/imu-workbench/samples/<name>,
-// /usr/local/share/..., /usr/share/..., the build tree's samples/<name> (compiled in). Empty when
-// none exists. `exe_dir` may be empty (then only the others are tried).
+// The first existing of: $IMUWB_SAMPLE_SESSION, data_dir(exe_dir)/samples/<name>
+// (imuwb/common/data_dir.hpp; `exe_dir` empty: the running executable's). Empty when neither
+// exists.
 std::filesystem::path sample_session_path(const std::filesystem::path& exe_dir = {});
 
 }  // namespace imuwb::sim

@@ -64,6 +64,10 @@ struct SimOptions {
     std::uint8_t crc16_serial_checksum = 2;
 };
 
+// The slowest standard baud, from `from` up (the VN-100's factory 115200 by default: host tools
+// expect it), that carries the async and binary output of `o`; 0 when even 921600 does not.
+std::uint32_t slowest_fitting_baud(SimOptions o, std::uint32_t from = 115200);
+
 // What happened, for tests and the CLI summary.
 struct SimCounters {
     std::uint64_t async_lines = 0;     // ASCII async lines sent (corrupted ones included)
