@@ -49,8 +49,12 @@ cp "$deb" "$work/"
 # The installed package must stand alone: the build and source trees go out of the way (renamed,
 # put back on exit), so that a path compiled in from the build machine cannot be what works.
 away=()
-put_back() {
-  for pair in "${away[@]}"; do mv "${pair#*|}" "${pair%%|*}"; done
+put_back() {  # the last moved first: the build tree may lie inside the source tree
+  local i pair
+  for ((i = ${#away[@]} - 1; i >= 0; i--)); do
+    pair=${away[i]}
+    mv "${pair#*|}" "${pair%%|*}" || echo "ci-package-check: could not put back ${pair%%|*}" >&2
+  done
   rm -rf "$work"
 }
 trap put_back EXIT

@@ -15,6 +15,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev socat
   # Qt 6 (workstation, serial link)
   qt6-base-dev qt6-charts-dev qt6-serialport-dev qt6-svg-dev libgl1-mesa-dev libqt6opengl6-dev
+  # FindOpenGL (through Qt6Gui) also looks for GLU: installed, so that what it finds is ours
+  libglu1-mesa-dev
   # file formats
   libmatio-dev libsqlite3-dev libzstd-dev liblz4-dev
   librosbag-storage-dev libroscpp-core-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev

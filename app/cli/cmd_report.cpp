@@ -35,12 +35,13 @@ const char* const kReportUsage =
     "set).\n\n"
     "Batch: with several files, or a folder (its files, not recursive), --out is a folder that\n"
     "receives one report per file (FILE-NAME.pdf or .html) plus summary.pdf|html and summary.csv,\n"
-    "a table comparing the sessions. Two sessions are analysed at a time (both cores). A file "
-    "that\n"
-    "cannot be read is named in the summary and on stderr; the others are still reported\n"
-    "(exit status 1 if any failed).\n\n"
+    "a table comparing the sessions. Two sessions are loaded and analysed at a time (--jobs). A\n"
+    "file that cannot be read is named, with the reason, in the summary (PDF/HTML and CSV) and\n"
+    "on stderr; the others are still reported. The exit status of a batch is the number of\n"
+    "files that failed (at most 100; 0 when every file was reported).\n\n"
     "  --out PATH         the report file (.pdf or .html), or the batch folder (created)\n"
     "  --format F         batch: pdf (default) or html\n"
+    "  --jobs N           batch: sessions loaded and analysed at once (1 ... 16; default 2)\n"
     "  --title TEXT       the report's title (default: IMU characterisation: FILE-NAME)\n"
     "  --no-series        leave out the time-series and histogram plots\n" IMUWB_ANALYSIS_HELP
         IMUWB_INPUT_HELP;
@@ -165,12 +166,18 @@ int cmd_report(const std::vector<std::string>& argv, Io& io) {
     const Args args(argv, {"max-n2", "no-series"});
     std::set<std::string> known = kInputOptions;
     known.insert(kAnalysisOptions.begin(), kAnalysisOptions.end());
-    known.insert({"out", "format", "title", "no-series"});
+    known.insert({"out", "format", "title", "no-series", "jobs"});
     args.allow_only(known);
     if (args.positional().empty()) throw std::invalid_argument("expects at least one FILE");
     const auto out = args.value("out");
     if (!out) throw std::invalid_argument("--out REPORT.pdf|REPORT.html (or a folder) is required");
     (void)analysis_options(args);  // usage errors before any work
+    std::size_t jobs_at_once = 2;
+    if (const auto j = args.number("jobs")) {
+        if (!(*j >= 1 && *j <= 16) || *j != static_cast<double>(static_cast<int>(*j)))
+            throw std::invalid_argument("--jobs expects a whole number from 1 to 16");
+        jobs_at_once = static_cast<std::size_t>(*j);
+    }
 
     render::ReportOptions ro;
     ro.time_series = ro.histograms = !args.flag("no-series");
@@ -207,10 +214,9 @@ int cmd_report(const std::vector<std::string>& argv, Io& io) {
     if (ec) throw std::runtime_error(*out + ": cannot create the folder: " + ec.message());
     std::vector<render::SummaryRow> rows;
     std::set<std::string> used;
-    int code = kExitOk;
-    constexpr std::size_t kWorkers = 2;
-    for (std::size_t i = 0; i < files.size(); i += kWorkers) {
-        std::vector<Job> jobs(std::min(kWorkers, files.size() - i));
+    int failed = 0;
+    for (std::size_t i = 0; i < files.size(); i += jobs_at_once) {
+        std::vector<Job> jobs(std::min(jobs_at_once, files.size() - i));
         for (std::size_t k = 0; k < jobs.size(); ++k) {
             jobs[k].file = files[i + k];
             std::string stem = std::filesystem::path(files[i + k]).stem().string();
@@ -229,7 +235,7 @@ int cmd_report(const std::vector<std::string>& argv, Io& io) {
         for (auto& w : workers)
             w.join();
         for (auto& job : jobs) {
-            if (report_one(job, args, ro, io) != kExitOk) code = kExitFailure;
+            if (report_one(job, args, ro, io) != kExitOk) ++failed;
             render::SummaryRow row;
             row.file = job.file;
             row.error = job.error;
@@ -253,8 +259,10 @@ int cmd_report(const std::vector<std::string>& argv, Io& io) {
     f << render::summary_csv(rows);
     if (!f) throw std::runtime_error(csv.string() + ": cannot be written");
     io.out << summary.string() << ": summary of " << rows.size() << " sessions (also "
-           << csv.string() << ")\n";
-    return code;
+           << csv.string() << ")";
+    if (failed > 0) io.out << "; " << failed << " of " << rows.size() << " files failed";
+    io.out << "\n";
+    return std::min(failed, 100);
 }
 
 }  // namespace imuwb::cli

@@ -18,6 +18,10 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/imuwb-readme.XXXXXX")
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+    kill -9 "$p" 2>/dev/null || true
+  done
   wait 2>/dev/null || true
   rm -rf "$work"
 }
@@ -45,7 +49,8 @@ for f in $(ls "$work"/block.* | sort -t. -k2 -n); do
     echo "\$ $cmd"
     if [[ $cmd == *'&' ]]; then
       out="$work/bg.$lines.out"
-      (cd "$work" && eval "${cmd%&}" >"$out" 2>&1) &
+      # exec: the background PID is the command itself, so that cleanup stops it.
+      (cd "$work" && eval "exec ${cmd%&} >\"\$out\" 2>&1") &
       pids+=($!)
       for _ in $(seq 100); do grep -q '^ready' "$out" 2>/dev/null && break; sleep 0.1; done
       cat "$out"

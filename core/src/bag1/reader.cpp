@@ -7,6 +7,7 @@
 
 #include <rosbag/view.h>
 
+#include "bag_handle.hpp"
 #include "clock.hpp"
 #include "imuwb/session/builder.hpp"
 #include "inspect.hpp"
@@ -197,8 +198,8 @@ ReadResult fail(const std::string& msg) {
 ReadResult read_checked(const std::filesystem::path& path, const detail::BagScan& scan,
                         const ReadOptions& options, const ProgressFn& progress) {
     const std::string file = path.string();
-    rosbag::Bag bag;
-    bag.open(file, rosbag::bagmode::Read);
+    detail::BagHandle handle(file, rosbag::bagmode::Read);
+    rosbag::Bag& bag = handle.bag();
     std::vector<TopicPlan> plans = detail::inspect_topics(scan, bag);
     const auto find = [&](const std::string& t) -> const TopicPlan* {
         for (const auto& p : plans)

@@ -4,6 +4,7 @@
 
 #include <rosbag/view.h>
 
+#include "bag_handle.hpp"
 #include "inspect.hpp"
 #include "mapping.hpp"
 
@@ -98,9 +99,8 @@ BagInfo list_topics(const std::filesystem::path& path, const ProgressFn& progres
     info.messages = scan.messages;
     info.compression = scan.compression;
     try {
-        rosbag::Bag bag;
-        bag.open(path.string(), rosbag::bagmode::Read);
-        for (auto& p : detail::inspect_topics(scan, bag))
+        detail::BagHandle handle(path.string(), rosbag::bagmode::Read);
+        for (auto& p : detail::inspect_topics(scan, handle.bag()))
             info.topics.push_back(std::move(p.info));
     } catch (const std::exception& e) {
         info.status = Status::Error;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <vector>
 
+#include "bag_handle.hpp"
 #include "imuwb/protocol/sample.hpp"
 #include "sensor_defs.hpp"
 
@@ -147,8 +148,8 @@ WriteResult write_bag(const session::Session& s, const std::filesystem::path& pa
     const Columns mag = columns(s, "mag_x", "mag_y", "mag_z");
     const Columns ypr = columns(s, "yaw", "pitch", "roll");
     try {
-        rosbag::Bag bag;
-        bag.open(file, rosbag::bagmode::Write);
+        detail::BagHandle handle(file, rosbag::bagmode::Write);
+        rosbag::Bag& bag = handle.bag();
         switch (o.compression) {
             case Compression::None:
                 bag.setCompression(rosbag::compression::Uncompressed);
@@ -206,7 +207,7 @@ WriteResult write_bag(const session::Session& s, const std::filesystem::path& pa
             if (i % 1024 == 0 &&
                 !report_progress(progress,
                                  static_cast<double>(i) / static_cast<double>(s.time_s.size()))) {
-                bag.close();
+                handle.close();
                 std::filesystem::remove(path);
                 r = WriteResult{};
                 r.status = Status::Cancelled;
@@ -214,7 +215,7 @@ WriteResult write_bag(const session::Session& s, const std::filesystem::path& pa
                 return r;
             }
         }
-        bag.close();
+        handle.close();
     } catch (const std::exception& e) {
         r.status = Status::Error;
         r.error = file + ": cannot write the bag: " + e.what();

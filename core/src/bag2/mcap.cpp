@@ -8,80 +8,24 @@
 
 #include "mcap_cursor.hpp"
 #include "mcap_decompress.hpp"
+#include "mcap_format.hpp"
 
 namespace imuwb::bag2 {
 namespace {
 
+// The opcodes and the magic (mcap_format.hpp).
+using detail::kChannel;
+using detail::kChunk;
+using detail::kDataEnd;
+using detail::kFooter;
+using detail::kHeader;
+using detail::kMcapMagic;
+using detail::kMessage;
+using detail::kSchema;
+using detail::kStatistics;
+using detail::mcap_op_name;
+
 static_assert(std::endian::native == std::endian::little, "the MCAP reader assumes little endian");
-
-constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-
-enum Op : std::uint8_t {
-    kHeader = 0x01,
-    kFooter = 0x02,
-    kSchema = 0x03,
-    kChannel = 0x04,
-    kMessage = 0x05,
-    kChunk = 0x06,
-    kMessageIndex = 0x07,
-    kChunkIndex = 0x08,
-    kAttachment = 0x09,
-    kAttachmentIndex = 0x0A,
-    kStatistics = 0x0B,
-    kMetadata = 0x0C,
-    kMetadataIndex = 0x0D,
-    kSummaryOffset = 0x0E,
-    kDataEnd = 0x0F,
-};
-
-const char* op_name(std::uint8_t op) {
-    switch (op) {
-        case kHeader:
-            return "Header";
-        case kFooter:
-            return "Footer";
-        case kSchema:
-            return "Schema";
-        case kChannel:
-            return "Channel";
-        case kMessage:
-            return "Message";
-        case kChunk:
-            return "Chunk";
-        case kMessageIndex:
-            return "MessageIndex";
-        case kChunkIndex:
-            return "ChunkIndex";
-        case kAttachment:
-            return "Attachment";
-        case kAttachmentIndex:
-            return "AttachmentIndex";
-        case kStatistics:
-            return "Statistics";
-        case kMetadata:
-            return "Metadata";
-        case kMetadataIndex:
-            return "MetadataIndex";
-        case kSummaryOffset:
-            return "SummaryOffset";
-        case kDataEnd:
-            return "DataEnd";
-        default:
-            return "unknown";
-    }
-}
-
-constexpr std::array<std::uint32_t, 256> make_crc_table() {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-        std::uint32_t c = i;
-        for (int k = 0; k < 8; ++k)
-            c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-        t[i] = c;
-    }
-    return t;
-}
-constexpr auto kCrcTable = make_crc_table();
 
 std::uint64_t read_u64(const std::uint8_t* p) {
     std::uint64_t v = 0;
@@ -101,7 +45,7 @@ class Reader {
                   std::to_string(d_.size()) + " bytes)");
             return;
         }
-        std::size_t pos = kMagic.size();
+        std::size_t pos = kMcapMagic.size();
         bool first = true;
         while (true) {
             if (!report_progress(progress_,
@@ -131,8 +75,9 @@ class Reader {
             }
             first = false;
             if (len > left - 9) {
-                warn(at(pos) + "record " + op_name(op) + " (opcode " + hex(op) + ") declares " +
-                     std::to_string(len) + " content bytes but only " + std::to_string(left - 9) +
+                warn(at(pos) + "record " + mcap_op_name(op) + " (opcode " + hex(op) +
+                     ") declares " + std::to_string(len) + " content bytes but only " +
+                     std::to_string(left - 9) +
                      " remain: the file is truncated or corrupt; read stops here");
                 if (op == kChunk) {  // a recording cut inside its last chunk: salvage what is there
                     detail::Cursor c(d_.subspan(pos + 9));
@@ -145,8 +90,8 @@ class Reader {
             pos += 9 + static_cast<std::size_t>(len);
             if (op == kFooter) {
                 out_.has_footer = true;
-                if (d_.size() - pos < kMagic.size() ||
-                    std::memcmp(d_.data() + pos, kMagic.data(), kMagic.size()) != 0)
+                if (d_.size() - pos < kMcapMagic.size() ||
+                    std::memcmp(d_.data() + pos, kMcapMagic.data(), kMcapMagic.size()) != 0)
                     warn(at(pos) + "no closing magic after the Footer (truncated)");
                 else
                     out_.has_closing_magic = true;
@@ -186,7 +131,7 @@ class Reader {
                 bool in_chunk, std::uint64_t chunk_off) {
         detail::Cursor c(content);
         auto where = [&] {
-            return (in_chunk ? at_inner(chunk_off, off) : at(off)) + op_name(op) + " record: ";
+            return (in_chunk ? at_inner(chunk_off, off) : at(off)) + mcap_op_name(op) + " record: ";
         };
         switch (op) {
             case kHeader:
@@ -373,7 +318,7 @@ class Reader {
             const std::uint8_t op = plain[pos];
             const std::uint64_t len = read_u64(plain.data() + pos + 1);
             if (len > left - 9) {
-                warn(at_inner(off, pos) + "record " + op_name(op) + " declares " +
+                warn(at_inner(off, pos) + "record " + mcap_op_name(op) + " declares " +
                      std::to_string(len) + " bytes but only " + std::to_string(left - 9) +
                      " remain in the chunk; rest of the chunk skipped");
                 return;
@@ -392,18 +337,6 @@ class Reader {
 };
 
 }  // namespace
-
-bool is_mcap(std::span<const std::uint8_t> bytes) noexcept {
-    return bytes.size() >= kMagic.size() &&
-           std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) == 0;
-}
-
-std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t crc) noexcept {
-    crc = ~crc;
-    for (const std::uint8_t b : bytes)
-        crc = kCrcTable[(crc ^ b) & 0xFFu] ^ (crc >> 8);
-    return ~crc;
-}
 
 McapContents read_mcap(std::span<const std::uint8_t> bytes, const McapReadOptions& options,
                        const ProgressFn& progress) {

@@ -34,7 +34,12 @@ std::uint32_t u32(const unsigned char* p, bool swap) {
 
 }  // namespace
 
-LogCapture::LogCapture() {
+std::recursive_mutex& matio_mutex() {
+    static std::recursive_mutex m;
+    return m;
+}
+
+LogCapture::LogCapture() : lock_(matio_mutex()) {
     Mat_LogInitFunc("imuwb", &log_to_buffer);
     t_log.clear();
 }

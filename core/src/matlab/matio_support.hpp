@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -11,11 +12,18 @@
 namespace imuwb::matlab::detail {
 
 // Routes matio's messages into a per-thread buffer instead of stderr; taken() returns and clears
-// them. Construct one around every use of matio.
+// them. Construct one around every use of matio, before the first matio object (so that it
+// outlives them all): it also holds the process-wide matio lock for its lifetime. matio's log
+// handler is one global, and Debian's HDF5 (behind v7.3 files) is built without thread safety, so
+// two threads must never be inside matio at once; a batch reads MAT-files one at a time while
+// the other formats go on in parallel.
 class LogCapture {
   public:
     LogCapture();
     std::string taken();
+
+  private:
+    std::unique_lock<std::recursive_mutex> lock_;
 };
 
 struct VarDeleter {
