@@ -40,6 +40,7 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)  # the MAT-file header scan inflates v5 compressed variables
 
 # Debian's ROS 1 bag library: its headers include ROS 2 pluginlib, whose pkg-config file is
 # missing, so the include paths and libraries are spelled out (debian-build-notes.md).
@@ -52,7 +53,7 @@ target_link_libraries(imuwb_rosbag_storage INTERFACE rosbag_storage roscpp_seria
 
 imuwb_core_library(bag1 DEPS imuwb_session imuwb_rosbag_storage)
 imuwb_core_library(bag2 DEPS imuwb_session SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4)
-imuwb_core_library(matlab DEPS imuwb_session PkgConfig::MATIO)
+imuwb_core_library(matlab DEPS imuwb_session PkgConfig::MATIO ZLIB::ZLIB)
 imuwb_core_library(io DEPS imuwb_session imuwb_bag1 imuwb_bag2 imuwb_matlab)
 # Statistics + Allan + noise parameters + datasheet comparison of a whole session (CLI, GUI, report).
 imuwb_core_library(pipeline DEPS imuwb_session imuwb_analysis imuwb_noise Threads::Threads)

@@ -12,11 +12,16 @@ foreach(src ${fuzz_srcs})
     add_executable(${stem} ${src})
     target_link_libraries(${stem} PRIVATE imuwb_${area} imuwb_warnings)
     target_link_options(${stem} PRIVATE -fsanitize=fuzzer)
+    target_compile_definitions(${stem} PRIVATE IMUWB_LIBFUZZER=1)
   endif()
   add_executable(${stem}_replay ${src} replay_main.cpp)
   target_link_libraries(${stem}_replay PRIVATE imuwb_${area} imuwb_warnings)
   add_test(NAME fuzz_replay.${target_name}
            COMMAND ${stem}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target_name}
                    ${IMUWB_SHARED_DATA_DIR})
-  set_tests_properties(fuzz_replay.${target_name} PROPERTIES LABELS fuzz TIMEOUT 300)
+  # The fuzzers' allocation rules (run-fuzzers.sh): under ASan a C allocation above 256 MiB fails
+  # as it would on a machine without the memory, so that the committed crash seeds replay the
+  # conditions they were found in. Without ASan the variable is ignored.
+  set_tests_properties(fuzz_replay.${target_name} PROPERTIES LABELS fuzz TIMEOUT 300
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1:max_allocation_size_mb=256")
 endforeach()

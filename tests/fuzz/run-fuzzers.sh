@@ -2,8 +2,7 @@
 # Builds the libFuzzer targets (preset "fuzz", clang-14) and runs each for FUZZ_SECONDS
 # (default 30) on a corpus made of its committed seeds plus the files in ../shared/data.
 # A crash, leak, hang (-timeout), out-of-memory (-rss_limit_mb) or sanitizer report fails the
-# script and leaves the reproducer in build/fuzz/ (one documented exception, matched by its
-# signature: matio's untouched reservation in fuzz_matlab_read, known_matio_reservation below).
+# script and leaves the reproducer in build/fuzz/. There is no exception (see ASAN_OPTIONS below).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds="${FUZZ_SECONDS:-30}"
@@ -16,22 +15,16 @@ if [ ! -d "$shared" ] && [ "${CI:-}" = true ]; then
   echo "run-fuzzers: $shared is missing (required under CI for the seed corpus)"; exit 1
 fi
 export LSAN_OPTIONS="suppressions=$(pwd)/tests/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-# The one known out-of-memory, inside matio (tests/matlab/test_hostile.cpp pins it on the committed
-# reproducer tests/fuzz/corpus/matlab_read/regression-struct-field-dims-8gib.mat): a compressed v5
-# struct field that declares 2^30 doubles makes matio reserve 8 GiB while it lists the variables,
-# before our reader can look at the dimensions (the reader then refuses the variable unread). Under
-# ASan the reservation's shadow can push resident memory over -rss_limit_mb. It is that case only
-# when libFuzzer's report says out-of-memory and the largest live allocation it lists was made
-# inside matio's variable listing (Mat_VarReadNextInfo); any other out-of-memory, any timeout,
-# and any other target fail.
-known_matio_reservation() {
-  local log=$1
-  grep -q 'ERROR: libFuzzer: out-of-memory' "$log" || return 1
-  # The first allocation stack after the report: from its "byte(s)" line to the next blank line.
-  sed -n '/ERROR: libFuzzer: out-of-memory/,$p' "$log" \
-    | awk '/byte\(s\)/ && !seen {seen=1; on=1; next} on && /^[[:space:]]*$/ {exit} on {print}' \
-    | grep -qE ' in (Mat_VarReadNextInfo|Mat_VarReadNextInfo5|ReadNextStructField)[ (]'
-}
+# No out-of-memory is excused. A hostile MAT-file header can make matio ask malloc for what it
+# declares (tests/fuzz/corpus/matlab_read/regression-struct-field-dims-8gib.mat: 8 GiB for a struct
+# field of 2^30 doubles, while it lists the variables, before our reader sees the dimensions).
+# On a real machine such a malloc fails and matio refuses the file; here, C allocations above
+# 256 MiB (an input is at most 64 KiB: no honest decode needs that) fail the same way (ASan:
+# max_allocation_size_mb, allocator_may_return_null), so matio's refusal is tested instead of
+# excused. C++ `new` above the limit still stops the target (ASan reports it), so a huge
+# allocation of ours is still a failure, as is any timeout or other out-of-memory in any target.
+# A smaller quarantine keeps freed memory from counting against -rss_limit_mb.
+export ASAN_OPTIONS="allocator_may_return_null=1:max_allocation_size_mb=256:quarantine_size_mb=64${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 
 failures=0
 for t in $targets; do
@@ -47,28 +40,17 @@ for t in $targets; do
     done
   fi
   echo "--- $t: ${seconds}s on $(ls "$work" | wc -l) seeds"
-  # matio reserves what a hostile header declares (up to 8 GiB, never touched) before our reader
-  # sees the dimensions: a single malloc above -rss_limit_mb would stop this target on its
-  # first seed, so only resident memory is limited for it.
-  extra=""
-  [ "$name" = matlab_read ] && extra="-malloc_limit_mb=65536"
   set +e
   (cd build/fuzz && "./tests/fuzz/$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
-      $extra -timeout=20 -print_final_stats=1 "corpus/$name" > "corpus/$name.log" 2>&1)
+      -malloc_limit_mb=512 -timeout=20 -print_final_stats=1 "corpus/$name" > "corpus/$name.log" 2>&1)
   rc=$?
   set -e
   tail -n 12 "build/fuzz/corpus/$name.log"
   case $rc in
     0) ;;
     71)
-      if [ "$name" = matlab_read ] && known_matio_reservation "build/fuzz/corpus/$name.log"; then
-        echo "WARNING: $t: matio's reservation for a hostile struct header (the committed"
-        echo "  reproducer's signature: out-of-memory, largest live allocation made by matio while"
-        echo "  listing variables); reproducer in build/fuzz/"
-      else
-        echo "FAILED: $t ran out of memory (exit 71); reproducer in build/fuzz/"
-        failures=$((failures + 1))
-      fi ;;
+      echo "FAILED: $t ran out of memory (exit 71); reproducer in build/fuzz/"
+      failures=$((failures + 1)) ;;
     70)
       echo "FAILED: $t hit a timeout (exit 70); reproducer in build/fuzz/"
       failures=$((failures + 1)) ;;

@@ -46,3 +46,46 @@ TEST(MatHostile, StructFieldDimsLargerThanTheFileAreRefusedBeforeTheDataIsCopied
     EXPECT_LT(peak_rss_kb() - before, 256 * 1024) << "the declared data was touched or copied";
 #endif
 }
+
+// Found by fuzz_matlab_read: 548-byte compressed v5 files whose struct headers declare millions
+// of fields or elements (19 million field names here). matio allocates one matvar_t for each
+// while it lists the variables, before any data is read: 2.4 GB resident for 548 bytes. The
+// header scan counts what a variable declares first and refuses it, naming the byte offset.
+TEST(MatHostile, StructsDeclaringMillionsOfArraysAreRefusedBeforeMatioListsThem) {
+    const auto file = imuwb::test::source_dir() /
+                      "tests/fuzz/corpus/matlab_read/regression-struct-19m-fieldnames.mat";
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+    const long before = peak_rss_kb();
+    imuwb::matlab::ReadOptions o;
+    o.rate_hz = 40.0;
+    try {
+        (void)imuwb::matlab::read_mat(file, o);
+        FAIL() << "a hostile file was accepted";
+    } catch (const imuwb::matlab::MatError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+        EXPECT_NE(what.find("the variable at byte 128"), std::string::npos) << what;
+        EXPECT_NE(what.find("declares more than 1000000 arrays"), std::string::npos) << what;
+    }
+    EXPECT_LT(peak_rss_kb() - before, 256 * 1024) << "matio listed the declared arrays";
+}
+
+// The other fuzz finds: a struct whose field data matio could not allocate (reading a field
+// crashed inside matio), and a struct array of millions of elements. Both are refused with an
+// error naming the file; neither crashes nor takes the memory it declares.
+TEST(MatHostile, OtherFuzzFindsAreRefusedWithTheFileNamed) {
+    for (const char* name :
+         {"regression-struct-fields-unallocated.mat", "regression-struct-array-millions.mat"}) {
+        SCOPED_TRACE(name);
+        const auto file = imuwb::test::source_dir() / "tests/fuzz/corpus/matlab_read" / name;
+        ASSERT_TRUE(std::filesystem::exists(file)) << file;
+        imuwb::matlab::ReadOptions o;
+        o.rate_hz = 40.0;
+        try {
+            (void)imuwb::matlab::read_mat(file, o);
+            FAIL() << "a hostile file was accepted";
+        } catch (const imuwb::matlab::MatError& e) {
+            EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+        }
+    }
+}

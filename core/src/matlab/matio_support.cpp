@@ -5,11 +5,18 @@
 #include <fstream>
 
 #include "imuwb/matlab/mat_file.hpp"
+#include "matlab/reader.hpp"
+#include "matlab/v5_scan.hpp"
 
 namespace imuwb::matlab::detail {
 namespace {
 
 thread_local std::string t_log;
+
+// Arrays (struct fields and cell elements included) one v5 variable may declare: far beyond any
+// IMU recording (a 1x1 struct of columns, a matrix, a table), small enough that matio's listing
+// of it stays within a few hundred MB.
+constexpr std::uint64_t kMaxDeclaredArrays = 1'000'000;
 
 void log_to_buffer(int level, char* message) {
     (void)level;
@@ -42,6 +49,24 @@ std::recursive_mutex& matio_mutex() {
 LogCapture::LogCapture() : lock_(matio_mutex()) {
     Mat_LogInitFunc("imuwb", &log_to_buffer);
     t_log.clear();
+}
+
+Fields struct_fields(const matvar_t* v, const std::string& where) {
+    Fields out;
+    if (!v || v->class_type != MAT_C_STRUCT) return out;
+    auto* mv = const_cast<matvar_t*>(v);  // matio's getters are not const-correct
+    const unsigned nf = Mat_VarGetNumberOfFields(mv);
+    char* const* fn = Mat_VarGetStructFieldnames(mv);
+    if (nf == 0 || !fn) return out;
+    if (!v->data)
+        throw MatError(where + ": a struct of " + std::to_string(nf) +
+                       " fields whose field data matio could not read (its header declares more "
+                       "than could be allocated)");
+    for (unsigned i = 0; i < nf; ++i) {
+        const matvar_t* x = Mat_VarGetStructFieldByIndex(mv, i, 0);
+        if (x && fn[i]) out.emplace_back(fn[i], x);
+    }
+    return out;
 }
 
 std::string LogCapture::taken() {
@@ -110,6 +135,9 @@ Kind prevalidate(const std::filesystem::path& file, std::uintmax_t& size_out) {
                            std::to_string(off) + " declares " + std::to_string(nbytes) +
                            " bytes, " + std::to_string(off + 8 + nbytes - size) +
                            " more than the file holds");
+        // What matio would allocate while listing this variable, counted first.
+        v5_declared_arrays(in, off, type, nbytes, swap, kMaxDeclaredArrays,
+                           file.string() + ": the variable at byte " + std::to_string(off));
         off = std::min(end, size);
     }
     return Kind::V5;

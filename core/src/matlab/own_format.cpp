@@ -12,17 +12,8 @@ const matvar_t* get(const Fields& f, const std::string& name) {
     return nullptr;
 }
 
-Fields subfields(const matvar_t* v) {
-    Fields out;
-    if (!v || v->class_type != MAT_C_STRUCT) return out;
-    auto* mv = const_cast<matvar_t*>(v);  // matio's getters are not const-correct
-    const unsigned nf = Mat_VarGetNumberOfFields(mv);
-    char* const* fn = Mat_VarGetStructFieldnames(mv);
-    for (unsigned i = 0; i < nf && fn; ++i) {
-        const matvar_t* x = Mat_VarGetStructFieldByIndex(mv, i, 0);
-        if (x && fn[i]) out.emplace_back(fn[i], x);
-    }
-    return out;
+Fields subfields(const matvar_t* v, const std::string& where) {
+    return struct_fields(v, where);
 }
 
 session::Quantity parse_quantity(const std::string& s) {
@@ -53,9 +44,9 @@ void read_imuwb_struct(const Fields& fields, const std::string& where, const Rea
     if (!tv) throw MatError(where + ": imu-workbench struct without time_s");
     s.time_s = to_doubles(tv, where + ".time_s");
     const std::size_t rows = s.time_s.size();
-    const Fields names = subfields(get(fields, "names"));
-    const Fields units = subfields(get(fields, "units"));
-    const Fields quantities = subfields(get(fields, "quantities"));
+    const Fields names = subfields(get(fields, "names"), where + ".names");
+    const Fields units = subfields(get(fields, "units"), where + ".units");
+    const Fields quantities = subfields(get(fields, "quantities"), where + ".quantities");
     for (const auto& [n, v] : fields) {
         if (std::find(std::begin(kReserved), std::end(kReserved), n) != std::end(kReserved))
             continue;

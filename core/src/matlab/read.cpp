@@ -282,13 +282,7 @@ ReadResult read_mat_impl(const std::filesystem::path& file, const ReadOptions& o
                     throw MatError(where + ": a struct array, expected 1x1");
                 continue;
             }
-            detail::Fields fields;
-            const unsigned nf = Mat_VarGetNumberOfFields(v.get());
-            char* const* fn = Mat_VarGetStructFieldnames(v.get());
-            for (unsigned i = 0; i < nf && fn; ++i) {
-                const matvar_t* f = Mat_VarGetStructFieldByIndex(v.get(), i, 0);
-                if (f && fn[i]) fields.emplace_back(fn[i], f);
-            }
+            const detail::Fields fields = detail::struct_fields(v.get(), where);
             out.variable = name;
             if (detail::is_imuwb_struct(fields))
                 detail::read_imuwb_struct(fields, where, options, out);

@@ -24,6 +24,12 @@ void add_channel(session::Session& s, std::string name, session::Quantity q, std
 // A struct's fields (or the file's top-level variables), by name; not owned.
 using Fields = std::vector<std::pair<std::string, const matvar_t*>>;
 
+// The fields of the first element of struct `v`; empty for anything else. Throws MatError naming
+// `where` when matio holds no field data for it (a header that declared more than could be
+// allocated: matio then leaves the data empty, and reading a field from it would crash inside
+// matio, as the fuzzer found).
+Fields struct_fields(const matvar_t* v, const std::string& where);
+
 void read_fields(const Fields& fields, const std::string& where, const ReadOptions& options,
                  ReadResult& out);
 
