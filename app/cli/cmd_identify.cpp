@@ -62,14 +62,18 @@ int cmd_identify(const std::vector<std::string>& argv, Io& io) {
                             {"hardware_revision", id->hardware_revision},
                             {"serial", id->serial},
                             {"firmware", id->firmware},
-                            {"baud", id->baud}};
+                            {"baud", id->baud},
+                            {"answers_commands", id->answers_commands}};
         j["async_type"] = cfg && cfg->async_type ? nlohmann::json(*cfg->async_type) : nullptr;
         j["rate_hz"] = cfg && cfg->rate_hz ? nlohmann::json(*cfg->rate_hz) : nullptr;
         io.out << j.dump(2) << "\n";
         return kExitOk;
     }
     io.out << "port: " << *port << "\n" << describe(*id);
-    if (cfg) io.out << describe(*cfg);
+    if (!id->answers_commands)
+        io.out << "configuration: " << link::kNoCommandsReason << "\n";
+    else if (cfg)
+        io.out << describe(*cfg);
     return kExitOk;
 }
 

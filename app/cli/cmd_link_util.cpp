@@ -62,6 +62,11 @@ std::string describe(const link::LinkError& e) {
 
 std::string describe(const link::DeviceIdentity& id) {
     std::ostringstream s;
+    if (!id.answers_commands) {
+        s << "identity: " << link::kNoCommandsReason << " (it streams valid VectorNav data)\n"
+          << "baud: " << id.baud << "\n";
+        return s.str();
+    }
     s << "model: " << id.model << "\n"
       << "hardware revision: " << id.hardware_revision << "\n"
       << "serial number: " << id.serial << "\n"

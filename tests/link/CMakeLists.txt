@@ -10,6 +10,9 @@ imuwb_add_test(NAME test_link_faults QT SOURCES test_link_faults.cpp tsan_suppre
   LABEL threads TIMEOUT 60)
 imuwb_add_test(NAME test_link_protocol_control QT SOURCES test_link_protocol_control.cpp
   tsan_suppressions.cpp LIBS imuwb_link imuwb_sim LABEL threads TIMEOUT 60)
+# A pseudo-terminal writer that never reads (the course's VN-100 emulator): recorded verbatim.
+imuwb_add_test(NAME test_link_stream_only QT SOURCES test_link_stream_only.cpp tsan_suppressions.cpp
+  LIBS imuwb_link LABEL threads TIMEOUT 60)
 # Starts the built `imuwb record` and kills it (the binary is found through binary_dir()).
 imuwb_add_test(NAME test_link_kill QT SOURCES test_link_kill.cpp tsan_suppressions.cpp LIBS imuwb_link imuwb_sim
   LABEL threads TIMEOUT 60)

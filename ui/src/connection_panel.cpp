@@ -107,12 +107,23 @@ ConnectionPanel::ConnectionPanel(link::Link* lnk, QWidget* parent) : QWidget(par
     connect(apply_, &QPushButton::clicked, this, &ConnectionPanel::applyConfig);
     connect(link_, &link::Link::stateChanged, this, &ConnectionPanel::onState);
     connect(link_, &link::Link::identified, this, [this](const link::DeviceIdentity& id) {
+        answers_commands_ = id.answers_commands;
+        apply_->setEnabled(answers_commands_ && link_->state() == link::LinkState::Streaming);
+        apply_->setToolTip(answers_commands_ ? QString()
+                                             : tr("Disabled: %1").arg(q(link::kNoCommandsReason)));
+        if (!id.answers_commands) {
+            identity_->setText(tr("Identity %1 (it streams valid data at %2 baud)")
+                                   .arg(q(link::kNoCommandsReason))
+                                   .arg(id.baud));
+            return;
+        }
         identity_->setText(
             tr("%1 (hardware %2), serial %3, firmware %4, at %5 baud")
                 .arg(q(id.model), q(id.hardware_revision), q(id.serial), q(id.firmware))
                 .arg(id.baud));
     });
     connect(link_, &link::Link::configured, this, [this](const link::DeviceConfig& c) {
+        if (!answers_commands_) return;  // configuration unknown: the identity line says why
         QString t = identity_->text().section(QStringLiteral("\n"), 0, 0);
         t += tr("\nsending %1 at %2 Hz")
                  .arg(q(c.async_type.value_or("?")))
@@ -155,8 +166,9 @@ void ConnectionPanel::disconnectLink() {
 void ConnectionPanel::onState(link::LinkState s) {
     state_->setText(QString::fromLatin1(link::to_string(s)));
     const bool open = s != link::LinkState::Closed && s != link::LinkState::Error;
+    if (!open) answers_commands_ = true;  // the next device says for itself
     connect_->setText(open ? tr("Disco&nnect") : tr("Co&nnect"));
-    apply_->setEnabled(s == link::LinkState::Streaming);
+    apply_->setEnabled(s == link::LinkState::Streaming && answers_commands_);
     port_->setEnabled(!open);
     baud_->setEnabled(!open);
     if (s == link::LinkState::Streaming) error_->clear();

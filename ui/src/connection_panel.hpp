@@ -48,6 +48,7 @@ class ConnectionPanel : public QWidget {
     QLineEdit* binary_[3] = {nullptr, nullptr, nullptr};
     QCheckBox* flash_ = nullptr;
     QPushButton* apply_ = nullptr;
+    bool answers_commands_ = true;  // false for a device that only streams (configuration off)
 };
 
 }  // namespace imuwb::ui

@@ -65,7 +65,15 @@ class Worker : public QObject {
   private:
     // --- commands (worker_commands.cpp) ---
     struct Outcome {
-        enum class Kind { Ok, DeviceError, Timeout, PortLost, Aborted } kind = Kind::Timeout;
+        // NotAnswering: refused at once, the device answers no command (stream_only_).
+        enum class Kind {
+            Ok,
+            DeviceError,
+            Timeout,
+            PortLost,
+            Aborted,
+            NotAnswering
+        } kind = Kind::Timeout;
         std::string line;  // the reply line (without ending)
         protocol::DeviceErrorReply error;
         std::string payload;  // the reply's value fields
@@ -88,9 +96,14 @@ class Worker : public QObject {
 
     // --- opening (worker_open.cpp) ---
     bool openTransport(std::uint32_t baud, bool report);
-    // Listens, then probes with a model read, at `baud`.
-    bool tryBaud(std::uint32_t baud);
-    std::optional<std::uint32_t> detectBaud();
+    // Listens, then probes with a model read, at `baud`: the unit answered, or it only streamed
+    // valid lines or packets (and answered nothing), or nothing valid came.
+    enum class Probe { Nothing, StreamOnly, Answered };
+    Probe tryBaud(std::uint32_t baud);
+    // The first rate (kDetectOrder) at which something valid came, and what.
+    std::optional<std::pair<std::uint32_t, Probe>> detectBaud();
+    // Identity and configuration of a device that answers no command: unknown; then streaming.
+    void startStreamOnly();
     bool identify();
     void readConfiguration();
     void startStreaming();
@@ -153,6 +166,7 @@ class Worker : public QObject {
     std::int64_t frame_now_ns_ = 0;  // arrival time of the chunk being framed
     std::string pending_cmd_;
     bool pending_done_ = false;
+    bool stream_only_ = false;  // the device streams but answers no command
     Outcome pending_outcome_;
 
     // Health.

@@ -19,6 +19,10 @@ Worker::Outcome Worker::command(const std::string& line, int timeout_ms, int att
         out.kind = Outcome::Kind::PortLost;
         return out;
     }
+    if (stream_only_) {  // it would time out: refuse at once, the stream goes on
+        out.kind = Outcome::Kind::NotAnswering;
+        return out;
+    }
     pending_cmd_ = line;
     for (int attempt = 0; attempt < std::max(1, attempts); ++attempt) {
         pending_done_ = false;
@@ -106,6 +110,11 @@ LinkError Worker::commandError(const std::string& what, const Outcome& o) const 
         case Outcome::Kind::Aborted:
             e.kind = LinkError::Kind::Other;
             e.message = QString("%1 on %2: cancelled (the link is shutting down)").arg(w, port_);
+            break;
+        case Outcome::Kind::NotAnswering:
+            e.kind = LinkError::Kind::Other;
+            e.message = QString("%1 on %2: not sent, %3 (it only streams; the recording goes on)")
+                            .arg(w, port_, QString::fromLatin1(kNoCommandsReason));
             break;
     }
     return e;

@@ -226,6 +226,12 @@ void Worker::configure(const DeviceConfig& req) {
                                      "configure: the link is not streaming (open the port first)"});
         return;
     }
+    if (stream_only_) {
+        emit errorOccurred(LinkError{LinkError::Kind::Other,
+                                     QString("configure: disabled for %1, %2")
+                                         .arg(port_, QString::fromLatin1(kNoCommandsReason))});
+        return;
+    }
     // Check everything before the first byte goes out.
     if (req.async_type && !adorCode(*req.async_type)) {
         emit errorOccurred(LinkError{

@@ -7,6 +7,8 @@
 #include "imuwb/protocol/registers.hpp"
 #include "worker.hpp"
 
+#include <utility>
+
 namespace imuwb::link {
 
 namespace {
@@ -96,8 +98,10 @@ void Worker::open(const QString& port, std::optional<std::uint32_t> baud) {
             this, [this] { handlePortLost(); }, Qt::QueuedConnection);
     });
     if (!openTransport(baud.value_or(kDetectOrder[0]), true)) return;
+    Probe probe = Probe::Nothing;
     if (baud) {
-        if (!tryBaud(*baud)) {
+        probe = tryBaud(*baud);
+        if (probe == Probe::Nothing) {
             if (aborted()) return;
             fail(LinkError{LinkError::Kind::Timeout,
                            QString("no VN-100 answered on %1 at %2 baud (no valid line, no reply "
@@ -108,7 +112,9 @@ void Worker::open(const QString& port, std::optional<std::uint32_t> baud) {
         }
     } else {
         setState(LinkState::Detecting);
-        if (!detectBaud()) {
+        const auto found = detectBaud();
+        if (found) probe = found->second;
+        if (!found) {
             if (aborted()) return;
             fail(LinkError{LinkError::Kind::Timeout,
                            QString("no VN-100 answered on %1 at any of the nine baud rates "
@@ -118,6 +124,11 @@ void Worker::open(const QString& port, std::optional<std::uint32_t> baud) {
             return;
         }
     }
+    if (probe == Probe::StreamOnly) {
+        startStreamOnly();
+        return;
+    }
+    stream_only_ = false;
     if (!identify()) return;
     readConfiguration();
     startStreaming();
@@ -130,33 +141,62 @@ bool Worker::openTransport(std::uint32_t baud, bool report) {
     return false;
 }
 
-bool Worker::tryBaud(std::uint32_t baud) {
-    if (!transport_ || aborted()) return false;
+Worker::Probe Worker::tryBaud(std::uint32_t baud) {
+    if (!transport_ || aborted()) return Probe::Nothing;
     if (transport_->baud() != baud) {
         QString err;
         if (!transport_->setBaud(baud, err)) {
             emit warning(err);
-            return false;
+            return Probe::Nothing;
         }
     }
     transport_->discardInput();
     framer_.finish();  // a frame cut by the switch ends here
-    const auto& c = framer_.counters();
-    const std::uint64_t before = c.good_lines + c.binary_packets;
+    const auto valid = [this] {
+        const auto& c = framer_.counters();
+        return c.good_lines + c.binary_packets;
+    };
+    const std::uint64_t before = valid();
     pump(options_.listen_ms);
-    const bool heard = framer_.counters().good_lines + framer_.counters().binary_packets > before;
+    const bool heard = valid() > before;
+    const bool was_stream_only = std::exchange(stream_only_, false);  // probe for real
     const Outcome o =
         heard ? readRegister(protocol::reg::Model)
               : readRegister(protocol::reg::Model, options_.probe_wait_ms, options_.probe_attempts);
-    return o.ok();
+    stream_only_ = was_stream_only;
+    if (o.ok()) return Probe::Answered;
+    if (o.kind == Outcome::Kind::Aborted || o.kind == Outcome::Kind::PortLost)
+        return Probe::Nothing;
+    // Valid lines or packets (checksums verified) at this rate, but no reply: a device that only
+    // streams. A wrong rate gives no valid line, so this is the rate.
+    return valid() > before ? Probe::StreamOnly : Probe::Nothing;
 }
 
-std::optional<std::uint32_t> Worker::detectBaud() {
+std::optional<std::pair<std::uint32_t, Worker::Probe>> Worker::detectBaud() {
     for (std::uint32_t b : kDetectOrder) {
         if (aborted() || lost_) return std::nullopt;
-        if (tryBaud(b)) return b;
+        if (const Probe p = tryBaud(b); p != Probe::Nothing) return std::make_pair(b, p);
     }
     return std::nullopt;
+}
+
+void Worker::startStreamOnly() {
+    stream_only_ = true;
+    identity_ = DeviceIdentity{};
+    identity_.model = identity_.hardware_revision = identity_.serial = identity_.firmware =
+        kNoCommandsReason;
+    identity_.baud = transport_->baud();
+    identity_.answers_commands = false;
+    emit identified(identity_);
+    config_ = DeviceConfig{};
+    config_.baud = transport_->baud();
+    emit configured(config_);
+    emit warning(QString("%1 sends valid VectorNav data at %2 baud but answers no command: "
+                         "recording what it sends; identity and configuration are %3")
+                     .arg(port_)
+                     .arg(identity_.baud)
+                     .arg(QString::fromLatin1(kNoCommandsReason)));
+    startStreaming();
 }
 
 bool Worker::identify() {
@@ -281,7 +321,7 @@ void Worker::reconnectTick() {
     reconnect_timer_.stop();
     // The port is back: every byte from here on is recorded again (the probe replies too).
     resumeRecording({{"reason", "port reopened"}, {"port", port_.toStdString()}, {"baud", b}});
-    bool ok = tryBaud(b);
+    bool ok = tryBaud(b) != Probe::Nothing;
     if (!ok && auto_baud_ && !lost_ && !aborted()) ok = detectBaud().has_value();
     if (aborted()) return;
     if (!ok || lost_) {
@@ -313,6 +353,7 @@ void Worker::close() {
     }
     pending_cmd_.clear();
     lost_ = false;
+    stream_only_ = false;
     setState(LinkState::Closed);
 }
 

@@ -33,12 +33,14 @@ nlohmann::json configJson(const DeviceConfig& c) {
 void Worker::startRecording(const QString& path, const QString& notes) {
     if (writer_) closeRecording(true);
     session::RecordingInfo info;
-    info.device = {identity_.model, identity_.hardware_revision, identity_.serial,
-                   identity_.firmware};
+    if (identity_.answers_commands)
+        info.device = {identity_.model, identity_.hardware_revision, identity_.serial,
+                       identity_.firmware};  // a device that answers nothing: left unknown
     info.config = configJson(config_);
     info.notes = notes.toStdString();
     info.extra = {{"port", port_.toStdString()},
-                  {"host_baud", transport_ ? transport_->baud() : 0}};
+                  {"host_baud", transport_ ? transport_->baud() : 0},
+                  {"answers_commands", identity_.answers_commands}};
     auto w = std::make_unique<session::SessionWriter>();
     try {
         w->open(path.toStdString(), info);

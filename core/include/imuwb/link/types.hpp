@@ -39,8 +39,16 @@ struct DeviceIdentity {
     std::string hardware_revision;  // register 2
     std::string serial;             // register 3 (a string: it is hex-looking on real units)
     std::string firmware;           // register 4
-    std::uint32_t baud = 0;         // the host rate the unit answered at
+    std::uint32_t baud = 0;         // the host rate the unit answered (or streamed) at
+    // False for a device that streams valid VectorNav data but answers no command (a unit wired
+    // TX-only, a replay or an emulator that only writes, a logger in between): the link records
+    // what it sends; identity and configuration are unknown (kNoCommandsReason) and commands
+    // that need a reply are refused at once, never blocking the recording.
+    bool answers_commands = true;
 };
+
+// What identity and configuration say, and why a command is refused, for such a device.
+inline constexpr const char* kNoCommandsReason = "unknown: the device does not answer commands";
 
 // A configuration request (Link::configure) or what the unit reported back (Link::configured).
 // Unset members are left as they are on the unit.
