@@ -15,6 +15,24 @@ long peak_rss_kb() {
     return u.ru_maxrss;
 }
 
+std::filesystem::path seed(const std::string& name) {
+    return imuwb::test::source_dir() / "tests/fuzz/corpus/matlab_read" / name;
+}
+
+// The error read_mat gives for `file` (read at 40 Hz when it has no time); a test failure and an
+// empty string when it accepts the file.
+std::string refusal(const std::filesystem::path& file) {
+    imuwb::matlab::ReadOptions o;
+    o.rate_hz = 40.0;
+    try {
+        (void)imuwb::matlab::read_mat(file, o);
+    } catch (const imuwb::matlab::MatError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "a hostile file was accepted: " << file;
+    return {};
+}
+
 }  // namespace
 
 // Found by fuzz_matlab_read: a 548-byte compressed v5 file whose struct field `log.gyro`
@@ -23,21 +41,13 @@ long peak_rss_kb() {
 // pass is the first to see the field; the pages stay untouched), and the reader refuses the
 // variable before reading or copying any of it.
 TEST(MatHostile, StructFieldDimsLargerThanTheFileAreRefusedBeforeTheDataIsCopied) {
-    const auto file = imuwb::test::source_dir() /
-                      "tests/fuzz/corpus/matlab_read/regression-struct-field-dims-8gib.mat";
+    const auto file = seed("regression-struct-field-dims-8gib.mat");
     ASSERT_TRUE(std::filesystem::exists(file)) << file;
     const long before = peak_rss_kb();
-    imuwb::matlab::ReadOptions o;
-    o.rate_hz = 40.0;
-    try {
-        (void)imuwb::matlab::read_mat(file, o);
-        FAIL() << "a hostile file was accepted";
-    } catch (const imuwb::matlab::MatError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find(file.string()), std::string::npos) << what;
-        EXPECT_NE(what.find("variable log"), std::string::npos) << what;
-        EXPECT_NE(what.find("too large for this file"), std::string::npos) << what;
-    }
+    const std::string what = refusal(file);
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("variable log"), std::string::npos) << what;
+    EXPECT_NE(what.find("too large for this file"), std::string::npos) << what;
 #if defined(__SANITIZE_ADDRESS__)
     // Under AddressSanitizer the shadow of matio's untouched 8 GiB reservation is written
     // (1 GiB resident), so resident memory says nothing here; the release build checks it.
@@ -52,21 +62,13 @@ TEST(MatHostile, StructFieldDimsLargerThanTheFileAreRefusedBeforeTheDataIsCopied
 // while it lists the variables, before any data is read: 2.4 GB resident for 548 bytes. The
 // header scan counts what a variable declares first and refuses it, naming the byte offset.
 TEST(MatHostile, StructsDeclaringMillionsOfArraysAreRefusedBeforeMatioListsThem) {
-    const auto file = imuwb::test::source_dir() /
-                      "tests/fuzz/corpus/matlab_read/regression-struct-19m-fieldnames.mat";
+    const auto file = seed("regression-struct-19m-fieldnames.mat");
     ASSERT_TRUE(std::filesystem::exists(file)) << file;
     const long before = peak_rss_kb();
-    imuwb::matlab::ReadOptions o;
-    o.rate_hz = 40.0;
-    try {
-        (void)imuwb::matlab::read_mat(file, o);
-        FAIL() << "a hostile file was accepted";
-    } catch (const imuwb::matlab::MatError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find(file.string()), std::string::npos) << what;
-        EXPECT_NE(what.find("the variable at byte 128"), std::string::npos) << what;
-        EXPECT_NE(what.find("declares more than 1000000 arrays"), std::string::npos) << what;
-    }
+    const std::string what = refusal(file);
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("the variable at byte 128"), std::string::npos) << what;
+    EXPECT_NE(what.find("declares more than 1000000 arrays"), std::string::npos) << what;
     EXPECT_LT(peak_rss_kb() - before, 256 * 1024) << "matio listed the declared arrays";
 }
 
@@ -77,15 +79,9 @@ TEST(MatHostile, OtherFuzzFindsAreRefusedWithTheFileNamed) {
     for (const char* name :
          {"regression-struct-fields-unallocated.mat", "regression-struct-array-millions.mat"}) {
         SCOPED_TRACE(name);
-        const auto file = imuwb::test::source_dir() / "tests/fuzz/corpus/matlab_read" / name;
+        const auto file = seed(name);
         ASSERT_TRUE(std::filesystem::exists(file)) << file;
-        imuwb::matlab::ReadOptions o;
-        o.rate_hz = 40.0;
-        try {
-            (void)imuwb::matlab::read_mat(file, o);
-            FAIL() << "a hostile file was accepted";
-        } catch (const imuwb::matlab::MatError& e) {
-            EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
-        }
+        const std::string what = refusal(file);
+        EXPECT_NE(what.find(file.string()), std::string::npos) << what;
     }
 }

@@ -14,8 +14,6 @@
 namespace imuwb::matlab::detail {
 namespace {
 
-constexpr std::uint32_t kMiInt32 = 5;
-constexpr std::uint32_t kMiUint32 = 6;
 constexpr std::uint32_t kMiMatrix = 14;
 constexpr std::uint32_t kMiCompressed = 15;
 constexpr std::uint32_t kCell = 1, kStruct = 2, kObject = 3;  // mxCELL_CLASS, mxSTRUCT_CLASS, ...
@@ -128,17 +126,21 @@ class Walker {
         if (!s_.take(t, 8)) return false;
         const std::uint32_t w = word32(t, swap_);
         small = (w >> 16) != 0;
-        if (small) {
+        if (small) {  // a size over 4 is malformed; matio reads on regardless, and so does this
             type = w & 0xFFFFu;
-            n = w >> 16;
+            n = std::min<std::uint32_t>(w >> 16, 4);
             std::memcpy(data, t + 4, 4);
-            return n <= 4;
+            return true;
         }
         type = w;
         n = word32(t + 4, swap_);
         return true;
     }
     bool skip_data(std::uint32_t n) { return s_.take(nullptr, (std::uint64_t{n} + 7) / 8 * 8); }
+    // The rest of an element of `n` data bytes (padded to 8) after `done` of them were read.
+    bool skip_data_after(std::uint32_t n, std::uint32_t done) {
+        return s_.take(nullptr, (std::uint64_t{n} + 7) / 8 * 8 - done);
+    }
 
     // The content of one miMATRIX element of `nbytes`.
     bool matrix(std::uint32_t nbytes, int depth) {
@@ -150,16 +152,21 @@ class Walker {
         bool small = false;
         unsigned char sd[4];
         unsigned char flags[8];
-        if (!tag(type, n, small, sd) || small || type != kMiUint32 || n != 8 || !s_.take(flags, 8))
+        // Types are not checked (matio does not check them all either): sizes decide the walk.
+        if (!tag(type, n, small, sd)) return false;
+        if (small)
+            std::memcpy(flags, sd, 4);
+        else if (n < 4 || !s_.take(flags, 4) || !skip_data_after(n, 4))
             return false;
         const std::uint32_t cls = word32(flags, swap_) & 0xFFu;
         // Dimensions (int32, at most 64 of them).
-        if (!tag(type, n, small, sd) || type != kMiInt32 || n % 4 != 0 || n > 256) return false;
+        if (!tag(type, n, small, sd) || n > 256) return false;
+        n -= n % 4;
         std::array<unsigned char, 256> dims{};
         if (small)
             std::memcpy(dims.data(), sd, n);
         else if (!s_.take(dims.data(), n) || !s_.take(nullptr, (8 - n % 8) % 8))
-            return false;
+            return false;  // (n is a multiple of 4 here, the element's own size may not be)
         std::uint64_t elems = 1;
         for (std::uint32_t i = 0; i < n; i += 4) {
             const auto d = static_cast<std::int32_t>(word32(dims.data() + i, swap_));
@@ -173,8 +180,14 @@ class Walker {
             if (cls == kObject && (!tag(type, n, small, sd) || (!small && !skip_data(n))))
                 return false;
             std::uint32_t fnlen = 0;
-            if (!tag(type, n, small, sd) || !small || n != 4) return false;
-            fnlen = word32(sd, swap_);
+            if (!tag(type, n, small, sd)) return false;
+            if (small) {
+                fnlen = word32(sd, swap_);
+            } else {
+                unsigned char v[4];
+                if (n < 4 || !s_.take(v, 4) || !skip_data_after(n, 4)) return false;
+                fnlen = word32(v, swap_);
+            }
             if (!tag(type, n, small, sd) || fnlen == 0) return false;
             // Counted as declared, before the names are there to read: matio allocates by the
             // declared size too.
