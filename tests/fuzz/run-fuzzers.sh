@@ -6,6 +6,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds="${FUZZ_SECONDS:-30}"
+# A fixed seed by default: the same commit fuzzes the same mutation sequence on every run, so a CI
+# result can be reproduced (a slower machine runs a prefix of it). FUZZ_SEED=0 lets libFuzzer
+# pick one; long exploratory runs should use other seeds.
+seed="${FUZZ_SEED:-1}"
 cmake --preset fuzz >/dev/null
 targets=$(cd tests/fuzz && ls fuzz_*.cpp 2>/dev/null | sed 's/\.cpp$//')
 [ -n "$targets" ] || { echo "no fuzz targets"; exit 1; }
@@ -42,7 +46,8 @@ for t in $targets; do
   echo "--- $t: ${seconds}s on $(ls "$work" | wc -l) seeds"
   set +e
   (cd build/fuzz && "./tests/fuzz/$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
-      -malloc_limit_mb=512 -timeout=20 -print_final_stats=1 "corpus/$name" > "corpus/$name.log" 2>&1)
+      -malloc_limit_mb=512 -timeout=20 -seed="$seed" -print_final_stats=1 "corpus/$name" \
+      > "corpus/$name.log" 2>&1)
   rc=$?
   set -e
   tail -n 12 "build/fuzz/corpus/$name.log"
