@@ -2,6 +2,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <ostream>
 
 #include <unistd.h>
@@ -15,7 +16,7 @@ namespace imuwb::cli {
 
 const char* const kRecordUsage =
     "Usage: imuwb record --port P [--baud B|auto] [--type T] [--rate HZ] --duration S\n"
-    "                    --out FILE [--notes TEXT] [--no-reconnect] [--quiet]\n"
+    "                    --out FILE [--replace] [--notes TEXT] [--no-reconnect] [--quiet]\n"
     "\n"
     "Records a VN-100 into a session file (.imuwb, docs/session-format.md): every byte the\n"
     "unit sends, with host time stamps, written from the acquisition thread and flushed at\n"
@@ -33,7 +34,8 @@ const char* const kRecordUsage =
     "  --type T        async ASCII output to configure first: YMR, IMU, ... or OFF\n"
     "  --rate HZ       async output rate to configure first\n"
     "  --duration S    seconds to record (required; 0 = until Ctrl-C)\n"
-    "  --out FILE      the session file to write (required)\n"
+    "  --out FILE      the session file to write (required); an existing FILE is an error\n"
+    "  --replace       replace an existing FILE (what it holds is lost)\n"
     "  --notes TEXT    stored in the file's header\n"
     "  --no-reconnect  stop at the first unplug instead of waiting for the unit\n"
     "  --quiet         no status line\n";
@@ -51,13 +53,18 @@ enum class Phase { Opening, Configuring, Recording, Done };
 }  // namespace
 
 int cmd_record(const std::vector<std::string>& argv, Io& io) {
-    Args args(argv, {"no-reconnect", "quiet"});
-    args.allow_only(
-        {"port", "baud", "type", "rate", "duration", "out", "notes", "no-reconnect", "quiet"});
+    Args args(argv, {"no-reconnect", "quiet", "replace"});
+    args.allow_only({"port", "baud", "type", "rate", "duration", "out", "replace", "notes",
+                     "no-reconnect", "quiet"});
     const auto port = args.value("port");
     if (!port) throw std::invalid_argument("--port is required (see 'imuwb ports')");
     const auto out = args.value("out");
     if (!out) throw std::invalid_argument("--out FILE is required");
+    const bool replace = args.flag("replace");
+    if (!replace && std::filesystem::exists(*out))
+        throw std::invalid_argument(*out +
+                                    " already exists; nothing was replaced (choose "
+                                    "another --out, or add --replace)");
     const auto duration = args.number("duration");
     if (!duration || *duration < 0)
         throw std::invalid_argument("--duration S is required (seconds, 0 = until Ctrl-C)");
@@ -94,7 +101,7 @@ int cmd_record(const std::vector<std::string>& argv, Io& io) {
             lk.configure(cfg);
         } else if (phase == Phase::Opening || phase == Phase::Configuring) {
             phase = Phase::Recording;
-            lk.startRecording(path, notes);
+            lk.startRecording(path, notes, replace);
         }
     });
     QObject::connect(&lk, &link::Link::recordingStarted, [&](const QString&) {

@@ -119,7 +119,9 @@ void BM_Write800Hz(benchmark::State& state) {
     long lines = 0;
     for (auto _ : state) {
         imuwb::session::SessionWriter w;
-        w.open(p, {});  // fdatasync after each flush, as when recording
+        imuwb::session::WriterOptions o;  // fdatasync after each flush, as when recording
+        o.replace_existing = true;        // the previous iteration's file
+        w.open(p, {}, o);
         const double c0 = cpu_seconds();
         const auto t0 = std::chrono::steady_clock::now();
         auto next = t0;

@@ -8,6 +8,7 @@
 #include "imuwb/protocol/checksum.hpp"
 #include "imuwb/session/format.hpp"
 #include "imuwb/session/reader.hpp"
+#include "imuwb/session/recording_name.hpp"
 #include "imuwb/session/writer.hpp"
 #include "test_data.hpp"
 
@@ -247,4 +248,51 @@ TEST(SessionWriter, OpenFailureNamesTheFile) {
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x.imuwb"), std::string::npos);
     }
+}
+
+TEST(SessionWriter, NeverReplacesAnExistingRecordingUnlessAsked) {
+    const auto dir = imuwb::test::scratch_dir("session_no_replace");
+    const auto p = dir / "kept.imuwb";
+    {
+        SessionWriter w;
+        w.open(p, {});
+        for (int i = 0; i < 50; ++i)
+            w.write_line(i, kLine);
+    }
+    const std::string before = imuwb::test::read_file(p);
+    SessionWriter again;
+    try {
+        again.open(p, {});
+        FAIL() << "an existing recording was opened for writing without being asked";
+    } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(p.string()), std::string::npos) << what;
+        EXPECT_NE(what.find("already exists"), std::string::npos) << what;
+    }
+    EXPECT_FALSE(again.is_open());
+    EXPECT_EQ(imuwb::test::read_file(p), before) << "the refused open changed the file";
+    WriterOptions replace;
+    replace.replace_existing = true;
+    again.open(p, {}, replace);
+    again.write_line(1, kLine);
+    again.close();
+    const LoadResult r = load_session(p);
+    ASSERT_EQ(r.status, imuwb::Status::Ok) << r.message;
+    EXPECT_EQ(r.session.size(), 1u);
+}
+
+TEST(RecordingName, ATakenNameGetsTheNextCounterAndTheFolderNeedNotExist) {
+    const auto dir = imuwb::test::scratch_dir("session_names") / "not-yet";
+    const auto when = std::chrono::system_clock::now();
+    const std::string stamp = recording_stamp(when);
+    ASSERT_EQ(stamp.size(), 15u) << stamp;  // YYYYMMDD-HHMMSS
+    EXPECT_EQ(stamp[8], '-');
+    const auto first = unique_recording_path(dir, "vn100", when);
+    EXPECT_EQ(first, dir / ("vn100-" + stamp + ".imuwb"));
+    std::filesystem::create_directories(dir);
+    std::ofstream(first) << "taken";
+    const auto second = unique_recording_path(dir, "vn100", when);
+    EXPECT_EQ(second, dir / ("vn100-" + stamp + "-2.imuwb"));
+    std::ofstream(second) << "taken";
+    EXPECT_EQ(unique_recording_path(dir, "vn100", when), dir / ("vn100-" + stamp + "-3.imuwb"));
 }

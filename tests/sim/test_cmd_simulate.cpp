@@ -110,3 +110,26 @@ TEST(SimCli, LivePseudoTerminal) {
     EXPECT_EQ(f.counters().checksum_failures, 0u);
     EXPECT_FALSE(fs::exists(link));  // removed on exit
 }
+
+// `imuwb record` into a file that exists: refused before the port is opened, the file untouched;
+// --replace records over it.
+TEST(SimCli, RecordNeverReplacesAnExistingFileWithoutReplace) {
+    const fs::path dir = imuwb::test::scratch_dir("sim_cli_record_kept");
+    const fs::path f = dir / "kept.imuwb";
+    auto r =
+        run({"record", "--port", "sim:vn100", "--duration", "1", "--quiet", "--out", f.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string before = imuwb::test::read_file(f);
+    ASSERT_GT(before.size(), 100u);
+    r = run({"record", "--port", "sim:vn100", "--duration", "1", "--quiet", "--out", f.string()});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(f.string() + " already exists"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--replace"), std::string::npos) << r.err;
+    EXPECT_EQ(imuwb::test::read_file(f), before);
+    r = run({"record", "--port", "sim:vn100", "--duration", "1", "--quiet", "--replace", "--out",
+             f.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto loaded = imuwb::session::load_session(f);
+    ASSERT_TRUE(loaded.ok()) << loaded.message;
+    EXPECT_TRUE(loaded.session.report.closed_cleanly);
+}

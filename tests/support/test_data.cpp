@@ -1,5 +1,8 @@
 #include "test_data.hpp"
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -10,7 +13,19 @@ std::filesystem::path scratch_dir(const std::string& name) {
     const std::filesystem::path bin = binary_dir();
     std::filesystem::path base =
         !bin.empty() ? bin / "test-scratch" : std::filesystem::temp_directory_path() / "imuwb-test";
-    auto p = base / name;
+    // CTest runs each test of a fixture as its own process, in parallel: a
+    // folder named only by the fixture was wiped by one test while another
+    // was writing into it. Each test gets its own folder under the name.
+    std::string leaf;
+    if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
+        leaf = std::string(info->test_suite_name()) + "." + info->name();
+    } else {
+        leaf = "pid" + std::to_string(::getpid());
+    }
+    for (char& c : leaf) {
+        if (c == '/' || c == '\\' || c == ' ') c = '_';
+    }
+    auto p = base / name / leaf;
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p;

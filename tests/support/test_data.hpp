@@ -40,7 +40,9 @@ inline std::filesystem::path binary_dir() {
     return env ? env : IMUWB_BINARY_DIR_DEFAULT;
 }
 
-// A scratch folder for this test under the build tree, created empty.
+// A scratch folder for this test under the build tree, created empty:
+// <build>/test-scratch/<name>/<Suite.Test>, so that tests running in parallel
+// never share one.
 std::filesystem::path scratch_dir(const std::string& name);
 
 // Reads a whole file as bytes; throws std::runtime_error naming the file.

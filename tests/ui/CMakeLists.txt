@@ -25,7 +25,7 @@ imuwb_add_test(NAME test_ui_units QT
   LABEL ui)
 target_include_directories(test_ui_units PRIVATE ${CMAKE_SOURCE_DIR}/ui/src)
 
-foreach(t sessions exports live screenshots)
+foreach(t sessions exports live screenshots input)
   imuwb_add_test(NAME test_ui_${t} QT
     SOURCES test_ui_${t}.cpp
     LIBS imuwb_ui imuwb_cli Qt6::Test

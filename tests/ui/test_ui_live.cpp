@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include <QLineSeries>
+#include <QPushButton>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,7 @@
 #include "live_page.hpp"
 #include "main_window.hpp"
 #include "recording_panel.hpp"
+#include "session_document.hpp"
 #include "ui_test_util.hpp"
 
 namespace {
@@ -163,6 +165,84 @@ TEST(LivePage, ClosingTheWindowWhileRecordingClosesTheFile) {
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_TRUE(r.session.report.closed_cleanly);
     EXPECT_GT(r.session.size(), 20u);
+}
+
+TEST(LivePage, RecordingAgainNeverReplacesAFileAndStopOffersToOpenIt) {
+    imuwb::test::ui_app();
+    // A folder that does not exist yet: the first Record creates it.
+    const auto dir = imuwb::test::scratch_dir("ui_live_names") / "new" / "folder";
+    imuwb::ui::WindowOptions o;
+    o.confirm_close = false;
+    o.restore_settings = false;
+    imuwb::ui::MainWindow w(nullptr, o);
+    w.show();
+    auto* rec = w.live()->recorder();
+    rec->setFolder(QString::fromStdString(dir.string()));
+    int asked = 0;
+    bool answer = false;
+    rec->setConfirmReplace([&](const QString&) {
+        ++asked;
+        return answer;
+    });
+    w.live()->connectSimulated();
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] { return w.live()->linkObject()->state() == LinkState::Streaming; }, 15000));
+    auto* record = rec->findChild<QPushButton*>(QStringLiteral("recordStart"));
+    auto* stop = rec->findChild<QPushButton*>(QStringLiteral("recordStop"));
+    ASSERT_TRUE(record && stop);
+    auto record_for = [&](int ms) -> QString {
+        QTest::mouseClick(record, Qt::LeftButton);
+        if (!imuwb::test::wait_for([&] { return w.live()->isRecording(); }, 5000)) return {};
+        QTest::qWait(ms);
+        const QString p = rec->pathText();
+        QTest::mouseClick(stop, Qt::LeftButton);
+        imuwb::test::wait_for([&] { return !w.live()->isRecording(); }, 5000);
+        return p;
+    };
+    const QString first = record_for(1200);
+    ASSERT_FALSE(first.isEmpty()) << rec->errorText().toStdString();
+    EXPECT_TRUE(first.startsWith(QString::fromStdString(dir.string()))) << first.toStdString();
+    const auto first_size = std::filesystem::file_size(first.toStdString());
+    EXPECT_GT(first_size, 1000u);
+    // Stop offers to open the recording.
+    auto* open = w.findChild<QPushButton*>(QStringLiteral("openRecording"));
+    ASSERT_NE(open, nullptr);
+    EXPECT_TRUE(open->isVisible());
+    // Record again at once (same second): a new name, the first file untouched, nothing asked.
+    const QString second = record_for(300);
+    ASSERT_FALSE(second.isEmpty()) << rec->errorText().toStdString();
+    EXPECT_NE(second, first);
+    EXPECT_EQ(std::filesystem::file_size(first.toStdString()), first_size);
+    EXPECT_EQ(asked, 0);
+    EXPECT_EQ(rec->folder(), QString::fromStdString(dir.string())) << "the folder is remembered";
+    // A name the user typed that exists: asked first; "no" keeps the file and says why.
+    rec->setPath(first);
+    QTest::mouseClick(record, Qt::LeftButton);
+    QTest::qWait(300);
+    EXPECT_EQ(asked, 1);
+    EXPECT_FALSE(w.live()->isRecording());
+    EXPECT_TRUE(rec->errorText().contains(QStringLiteral("kept")))
+        << rec->errorText().toStdString();
+    EXPECT_EQ(std::filesystem::file_size(first.toStdString()), first_size);
+    // "yes" replaces it, and the stale error goes when the recording starts.
+    answer = true;
+    rec->setPath(first);
+    const QString replaced = record_for(300);
+    EXPECT_EQ(replaced, first);
+    EXPECT_EQ(asked, 2);
+    EXPECT_TRUE(rec->errorText().isEmpty()) << rec->errorText().toStdString();
+    // The offer opens what was just recorded.
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return open->isVisible(); }, 5000));
+    QTest::mouseClick(open, Qt::LeftButton);
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] {
+            const auto s = w.document()->session();
+            return s && s->source_path == first.toStdString() && !w.document()->loading();
+        },
+        20000))
+        << w.statusText().toStdString();
+    EXPECT_GT(w.document()->session()->size(), 5u);
+    w.close();
 }
 
 }  // namespace

@@ -130,8 +130,10 @@ ConnectionPanel::ConnectionPanel(link::Link* lnk, QWidget* parent) : QWidget(par
                  .arg(c.rate_hz.value_or(0.0));
         identity_->setText(t);
     });
-    connect(link_, &link::Link::errorOccurred, this,
-            [this](const link::LinkError& e) { showError(e.message); });
+    connect(link_, &link::Link::errorOccurred, this, [this](const link::LinkError& e) {
+        if (e.kind != link::LinkError::Kind::Recording) showError(e.message);  // the
+        // recording panel shows its own, and clears it when a recording starts
+    });
     connect(link_, &link::Link::warning, this, [this](const QString& w) { showError(w); });
 }
 

@@ -10,6 +10,7 @@
 #include "connection_panel.hpp"
 #include "live_dashboard.hpp"
 #include "recording_panel.hpp"
+#include "wheel_guard.hpp"
 
 namespace imuwb::ui {
 
@@ -38,6 +39,8 @@ LivePage::LivePage(bool enable_link, QWidget* parent) : QWidget(parent) {
     auto* scroll = new QScrollArea;
     scroll->setWidgetResizable(true);
     scroll->setWidget(left);
+    scroll->setObjectName(QStringLiteral("liveSidePanel"));
+    guard_wheel(left);  // scrolling the panel never changes a device setting
     scroll->setMinimumWidth(340);
     auto* split = new QSplitter(Qt::Horizontal);
     split->setObjectName(QStringLiteral("liveSplitter"));

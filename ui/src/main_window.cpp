@@ -91,7 +91,9 @@ MainWindow::MainWindow(QWidget* parent, WindowOptions options)
             [this](const QString& s) { live_status_->setText(s); });
     connect(live_, &LivePage::recordingFinished, this, [this](const QString& path) {
         addRecent(path);
-        status_->setText(tr("Recorded %1 (File > Open Recent to analyse it)").arg(path));
+        status_->setText(tr("Recorded %1").arg(path));
+        open_recording_->setProperty("path", path);
+        open_recording_->show();  // Stop offers to open the recording, without a modal question
     });
 
     if (options_.restore_settings) restoreSettings();
@@ -114,7 +116,15 @@ void MainWindow::buildStatusBar() {
     cancel_->setObjectName(QStringLiteral("cancelWork"));
     cancel_->hide();
     connect(cancel_, &QPushButton::clicked, doc_, &SessionDocument::cancel);
+    open_recording_ = new QPushButton(tr("Open the recording"));
+    open_recording_->setObjectName(QStringLiteral("openRecording"));
+    open_recording_->hide();
+    connect(open_recording_, &QPushButton::clicked, this, [this] {
+        open_recording_->hide();
+        openFile(open_recording_->property("path").toString());
+    });
     statusBar()->addWidget(status_, 1);
+    statusBar()->addWidget(open_recording_);
     statusBar()->addPermanentWidget(live_status_);
     statusBar()->addPermanentWidget(progress_);
     statusBar()->addPermanentWidget(cancel_);

@@ -101,6 +101,7 @@ class MainWindow : public QMainWindow {
     QLabel* live_status_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QPushButton* cancel_ = nullptr;
+    QPushButton* open_recording_ = nullptr;  // shown after a recording stops
     QTimer debounce_;
     bool dark_ = false;
 };

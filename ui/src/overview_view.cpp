@@ -112,6 +112,11 @@ Group OverviewView::groupOf(const std::string& channel) const {
 }
 
 void OverviewView::setSession(std::shared_ptr<const session::Session> s) {
+    // A swap is atomic for every plot: no range sync runs while some plots hold the new session
+    // and others the old one (each plot's traces also keep their own session alive).
+    syncing_ = true;
+    for (auto& [g, plot] : plots_)
+        plot->setTraces({}, 0.0, 1.0);
     session_ = std::move(s);
     report_.reset();
     const double dur = session_ ? session_->duration_s() : 0.0;
@@ -125,6 +130,7 @@ void OverviewView::setSession(std::shared_ptr<const session::Session> s) {
         to_->setValue(dur);
     }
     rebuildPlots();
+    syncing_ = false;
     hist_channel_->clear();
     hist_->clear();
     table_->clear();
@@ -137,7 +143,8 @@ void OverviewView::rebuildPlots() {
         if (session_) {
             for (const auto& name : group_channels(g))
                 if (const auto* c = session_->find(name))
-                    traces.push_back({axis_label(name), Decimator(session_->time_s, c->values)});
+                    traces.push_back(
+                        {axis_label(name), Decimator(session_->time_s, c->values), session_});
         }
         plot->setVisible(!traces.empty());
         const double t0 = session_ && session_->size() ? session_->time_s.front() : 0.0;

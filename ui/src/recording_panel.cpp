@@ -4,30 +4,37 @@
 #include <cmath>
 
 #include <QChart>
-#include <QDateTime>
 #include <QDir>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLineSeries>
+#include <QMessageBox>
+#include <QSettings>
 #include <QStandardPaths>
 #include <QVBoxLayout>
+
+#include "imuwb/session/recording_name.hpp"
 
 namespace imuwb::ui {
 
 RecordingPanel::RecordingPanel(link::Link* lnk, QWidget* parent) : QWidget(parent), link_(lnk) {
     path_ = new QLineEdit;
     path_->setObjectName(QStringLiteral("recordPath"));
-    const QString dir = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
-    path_->setText(QDir(dir.isEmpty() ? QDir::homePath() : dir)
-                       .filePath(QStringLiteral("vn100-%1.imuwb")
-                                     .arg(QDateTime::currentDateTime().toString(
-                                         QStringLiteral("yyyyMMdd-HHmmss")))));
+    connect(path_, &QLineEdit::textEdited, this, [this] { auto_name_ = false; });
+    newName();
     auto* browse = new QPushButton(tr("..."));
+    browse->setObjectName(QStringLiteral("recordBrowse"));
     connect(browse, &QPushButton::clicked, this, [this] {
+        // The dialog asks about an existing file itself.
         const QString p = QFileDialog::getSaveFileName(this, tr("Record to"), path_->text(),
                                                        tr("IMU Workbench session (*.imuwb)"));
-        if (!p.isEmpty()) path_->setText(p);
+        if (p.isEmpty()) return;
+        setFolder(QFileInfo(p).absolutePath());
+        path_->setText(p);
+        auto_name_ = false;
+        confirmed_replace_ = QFileInfo::exists(p) ? p : QString();
     });
     auto* path_row = new QHBoxLayout;
     path_row->addWidget(path_, 1);
@@ -35,6 +42,11 @@ RecordingPanel::RecordingPanel(link::Link* lnk, QWidget* parent) : QWidget(paren
     notes_ = new QLineEdit;
     notes_->setObjectName(QStringLiteral("recordNotes"));
     notes_->setPlaceholderText(tr("e.g. unit on the granite table, lab at 21 C"));
+    error_ = new QLabel;
+    error_->setObjectName(QStringLiteral("recordError"));
+    error_->setWordWrap(true);
+    error_->setStyleSheet(QStringLiteral("color: #c0392b"));
+    error_->hide();
     start_ = new QPushButton(tr("&Record"));
     start_->setObjectName(QStringLiteral("recordStart"));
     stop_ = new QPushButton(tr("&Stop"));
@@ -55,6 +67,7 @@ RecordingPanel::RecordingPanel(link::Link* lnk, QWidget* parent) : QWidget(paren
     form->addRow(tr("File"), path_row);
     form->addRow(tr("Notes"), notes_);
     form->addRow(buttons);
+    form->addRow(error_);
     form->addRow(tr("Elapsed"), elapsed_);
     form->addRow(tr("Size"), size_);
     form->addRow(tr("Lines"), lines_);
@@ -99,7 +112,12 @@ RecordingPanel::RecordingPanel(link::Link* lnk, QWidget* parent) : QWidget(paren
         start_->setEnabled(false);
         return;
     }
+    connect(link_, &link::Link::errorOccurred, this, [this](const link::LinkError& e) {
+        if (e.kind == link::LinkError::Kind::Recording) showError(e.message);
+    });
     connect(link_, &link::Link::recordingStarted, this, [this](const QString& p) {
+        showError({});
+        QSettings().setValue(QStringLiteral("record/folder"), QFileInfo(p).absolutePath());
         recording_ = true;
         clock_.start();
         path_->setText(p);
@@ -115,16 +133,84 @@ RecordingPanel::RecordingPanel(link::Link* lnk, QWidget* parent) : QWidget(paren
         lines_->setText(tr("%1 (closed)").arg(lines));
         refreshAdev();
         emit recordingChanged(false);
+        newName();  // the next Record never reuses this file's name
         emit finished(p, lines);
     });
 }
 
-void RecordingPanel::start(const QString& path, const QString& notes) {
+void RecordingPanel::setPath(const QString& p) {
+    path_->setText(p);
+    auto_name_ = false;
+}
+
+QString RecordingPanel::errorText() const {
+    return error_->text();
+}
+
+QString RecordingPanel::folder() const {
+    QString dir = QSettings().value(QStringLiteral("record/folder")).toString();
+    if (dir.isEmpty()) dir = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
+    return dir.isEmpty() ? QDir::homePath() : dir;
+}
+
+void RecordingPanel::setFolder(const QString& dir) {
+    QSettings().setValue(QStringLiteral("record/folder"), dir);
+    if (auto_name_) newName();
+}
+
+void RecordingPanel::newName() {
+    const auto p = session::unique_recording_path(folder().toStdString(), "vn100",
+                                                  std::chrono::system_clock::now());
+    path_->setText(QString::fromStdString(p.string()));
+    auto_name_ = true;
+}
+
+void RecordingPanel::showError(const QString& text) {
+    error_->setText(text);
+    error_->setVisible(!text.isEmpty());
+}
+
+void RecordingPanel::start(const QString& requested, const QString& notes) {
     if (!link_ || recording_) return;
+    QString path = requested.trimmed();
+    if (path.isEmpty()) {
+        newName();
+        path = path_->text();
+    }
+    if (auto_name_ && path == path_->text() && QFileInfo::exists(path)) {
+        newName();  // our own name was taken since (a second window, a copied file)
+        path = path_->text();
+    }
+    const QString dir = QFileInfo(path).absolutePath();
+    if (!QDir().mkpath(dir)) {
+        showError(tr("Not recording: cannot create the folder %1. Choose a folder you can "
+                     "write to.")
+                      .arg(dir));
+        return;
+    }
+    bool replace = false;
+    if (QFileInfo::exists(path)) {
+        const bool yes =
+            path == confirmed_replace_ ? true
+            : confirm_replace_
+                ? confirm_replace_(path)
+                : QMessageBox::question(
+                      this, tr("Replace recording?"),
+                      tr("%1 already exists (%2). Replace it? What it holds is lost.")
+                          .arg(path, QLocale().formattedDataSize(QFileInfo(path).size())),
+                      QMessageBox::Yes | QMessageBox::No, QMessageBox::No) == QMessageBox::Yes;
+        if (!yes) {
+            showError(tr("Not recording: %1 already exists and was kept. Choose another name.")
+                          .arg(path));
+            return;
+        }
+        replace = true;
+    }
+    confirmed_replace_.clear();
     const double tau0 = rate_hz_ > 0 ? 1.0 / rate_hz_ : 1.0 / 40.0;
     for (auto& a : adev_)
         a = std::make_unique<analysis::StreamingAdev>(tau0, std::int64_t{1} << 18);
-    link_->startRecording(path, notes);
+    link_->startRecording(path, notes, replace);
 }
 
 void RecordingPanel::stop() {

@@ -3,7 +3,13 @@
 // link's health: the link thread writes every received byte, so a slow GUI never loses a line);
 // and a live overlapping ADEV (analysis::StreamingAdev) of the gyro or accelerometer axes that
 // fills in as the recording grows.
+//
+// Nothing recorded is replaced unasked: each recording gets a new name (session::
+// unique_recording_path: a time stamp, then a counter), the folder is created when missing and
+// remembered, and a name the user typed that exists is replaced only after a question. Errors of
+// the recording (not of the link) show here, and clear when a recording starts.
 #include <array>
+#include <functional>
 #include <memory>
 
 #include <QComboBox>
@@ -38,7 +44,16 @@ class RecordingPanel : public QWidget {
     PlotView* adevPlot() const { return plot_; }
     std::size_t adevSamples(int axis) const;
     QString pathText() const { return path_->text(); }
-    void setPath(const QString& p) { path_->setText(p); }
+    // A name the user chose (replacing it, if it exists, is asked first).
+    void setPath(const QString& p);
+    QString errorText() const;
+    // The folder new recordings go to (remembered in the settings).
+    QString folder() const;
+    void setFolder(const QString& dir);
+    // The question "replace this file?"; a QMessageBox unless a test sets its own answer.
+    void setConfirmReplace(std::function<bool(const QString& path)> ask) {
+        confirm_replace_ = std::move(ask);
+    }
 
   signals:
     void recordingChanged(bool recording);
@@ -46,10 +61,16 @@ class RecordingPanel : public QWidget {
 
   private:
     void updateLabels();
+    void newName();  // a fresh unique name in folder()
+    void showError(const QString& text);
 
     link::Link* link_ = nullptr;
     QLineEdit* path_ = nullptr;
     QLineEdit* notes_ = nullptr;
+    QLabel* error_ = nullptr;
+    bool auto_name_ = true;  // path_ is a name we made (not typed or chosen by the user)
+    std::function<bool(const QString&)> confirm_replace_;
+    QString confirmed_replace_;  // the save dialog already asked about this existing file
     QPushButton* start_ = nullptr;
     QPushButton* stop_ = nullptr;
     QLabel* elapsed_ = nullptr;

@@ -2,6 +2,7 @@
 // A time-series plot of a loaded session: one line per channel, decimated to the plot width for
 // the visible range on every zoom or pan (one replace() per series), the y axis fitted to what is
 // visible, and the analysis selection drawn as a shaded band.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ class TimeSeriesPlot : public PlotView {
     struct Trace {
         QString name;
         Decimator data;
+        // Whatever owns the columns `data` views (the loaded session): a plot keeps its traces'
+        // data alive, so that no signal reaching it during a session swap reads freed memory.
+        std::shared_ptr<const void> owner;
     };
     // Replaces every trace; the full range becomes [t0, t1].
     void setTraces(std::vector<Trace> traces, double t0, double t1);

@@ -97,8 +97,9 @@ void Link::configure(const DeviceConfig& config) {
     if (!shut_down_) post([config](Worker& w) { w.configure(config); });
 }
 
-void Link::startRecording(const QString& path, const QString& notes) {
-    if (!shut_down_) post([path, notes](Worker& w) { w.startRecording(path, notes); });
+void Link::startRecording(const QString& path, const QString& notes, bool replace) {
+    if (!shut_down_)
+        post([path, notes, replace](Worker& w) { w.startRecording(path, notes, replace); });
 }
 
 void Link::stopRecording() {

@@ -38,6 +38,8 @@ const char* to_string(LinkError::Kind k) noexcept {
             return "disconnected";
         case LinkError::Kind::Stalled:
             return "stalled";
+        case LinkError::Kind::Recording:
+            return "recording error";
         case LinkError::Kind::Other:
             return "error";
     }

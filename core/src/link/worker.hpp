@@ -47,7 +47,7 @@ class Worker : public QObject {
     void open(const QString& port, std::optional<std::uint32_t> baud);
     void close();
     void configure(const DeviceConfig& config);
-    void startRecording(const QString& path, const QString& notes);
+    void startRecording(const QString& path, const QString& notes, bool replace);
     void stopRecording();
     void setAutoReconnect(bool on) { auto_reconnect_ = on; }
     void shutdown();  // close everything (the file cleanly)

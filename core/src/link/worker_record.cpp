@@ -30,7 +30,7 @@ nlohmann::json configJson(const DeviceConfig& c) {
 
 }  // namespace
 
-void Worker::startRecording(const QString& path, const QString& notes) {
+void Worker::startRecording(const QString& path, const QString& notes, bool replace) {
     if (writer_) closeRecording(true);
     session::RecordingInfo info;
     if (identity_.answers_commands)
@@ -43,11 +43,13 @@ void Worker::startRecording(const QString& path, const QString& notes) {
                   {"answers_commands", identity_.answers_commands}};
     auto w = std::make_unique<session::SessionWriter>();
     try {
-        w->open(path.toStdString(), info);
+        session::WriterOptions options;
+        options.replace_existing = replace;
+        w->open(path.toStdString(), info, options);
     } catch (const std::exception& e) {
-        emit errorOccurred(LinkError{LinkError::Kind::Other,
-                                     QString("cannot record: %1. Choose a folder you can write "
-                                             "to, with free space.")
+        emit errorOccurred(LinkError{LinkError::Kind::Recording,
+                                     QString("cannot record: %1. Choose a new name, in a folder "
+                                             "you can write to, with free space.")
                                          .arg(e.what())});
         return;
     }
@@ -68,8 +70,8 @@ void Worker::suspendRecording() {
     try {
         writer_->close();  // the #END trailer: the file is whole while the device is away
     } catch (const std::exception& e) {
-        emit errorOccurred(
-            LinkError{LinkError::Kind::Other, QString("closing the recording: %1").arg(e.what())});
+        emit errorOccurred(LinkError{LinkError::Kind::Recording,
+                                     QString("closing the recording: %1").arg(e.what())});
     }
     raw_.clear();
 }
@@ -80,7 +82,7 @@ void Worker::resumeRecording(const nlohmann::json& why) {
         writer_->resume(why);
     } catch (const std::exception& e) {
         emit errorOccurred(LinkError{
-            LinkError::Kind::Other,
+            LinkError::Kind::Recording,
             QString("cannot resume the recording: %1. What was recorded is closed on disk; start "
                     "a new recording.")
                 .arg(e.what())});
@@ -108,8 +110,8 @@ void Worker::closeRecording(bool emit_stopped) {
         lines = wc.lines + wc.bytes;
         writer_->close();
     } catch (const std::exception& e) {
-        emit errorOccurred(
-            LinkError{LinkError::Kind::Other, QString("closing the recording: %1").arg(e.what())});
+        emit errorOccurred(LinkError{LinkError::Kind::Recording,
+                                     QString("closing the recording: %1").arg(e.what())});
     }
     writer_.reset();
     raw_.clear();

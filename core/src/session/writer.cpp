@@ -69,7 +69,12 @@ bool SessionWriter::is_open() const {
 void SessionWriter::open(const std::filesystem::path& path, const RecordingInfo& info,
                          WriterOptions options) {
     close();
-    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int mode = options.replace_existing ? O_TRUNC : O_EXCL;
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | mode | O_CLOEXEC, 0644);
+    if (fd < 0 && errno == EEXIST)
+        throw std::runtime_error(path.string() +
+                                 ": already exists; nothing was replaced (choose another name, "
+                                 "or allow replacing it)");
     if (fd < 0)
         throw std::runtime_error(path.string() +
                                  ": cannot create session file: " + std::strerror(errno));

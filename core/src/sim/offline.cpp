@@ -86,6 +86,7 @@ OfflineResult write_simulated_session(const fs::path& out, const SimOptions& opt
         session::WriterOptions wo;
         wo.sync = false;
         wo.flush_interval = std::chrono::milliseconds(200);
+        wo.replace_existing = true;  // our own .part of an earlier, interrupted run
         w.open(part, recording_info(dev), wo);
         const auto total = static_cast<std::int64_t>(duration_s * 1e9 + 0.5);
         const std::int64_t step = 100'000'000;  // 0.1 s of simulated time per round

@@ -81,7 +81,8 @@ class Link : public QObject {
     void close();
     void configure(const imuwb::link::DeviceConfig& config);
     // Starts writing a session file (the device identity and configuration go into its header).
-    void startRecording(const QString& path, const QString& notes = {});
+    // An existing file is never replaced unless `replace` (errorOccurred(Recording) instead).
+    void startRecording(const QString& path, const QString& notes = {}, bool replace = false);
     void stopRecording();
     void setAutoReconnect(bool on);
 

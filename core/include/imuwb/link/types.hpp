@@ -100,6 +100,7 @@ struct LinkError {
         DeviceError,       // $VNERR (message carries the code and its meaning)
         Disconnected,      // the port went away (unplug, I/O error)
         Stalled,           // the port is open but nothing arrives any more
+        Recording,         // the session file could not be created, closed or resumed
         Other
     };
     Kind kind = Kind::Other;

@@ -37,6 +37,9 @@ struct RecordingInfo {
 struct WriterOptions {
     std::chrono::milliseconds flush_interval{100};  // <= 200 ms, the format's promise
     bool sync = true;                               // fdatasync after each flush
+    // false: open() refuses a path that exists (nothing recorded is ever replaced unasked);
+    // true: an existing file is truncated (the user said so: a dialog, `record --replace`).
+    bool replace_existing = false;
 };
 
 struct WriterCounts {
@@ -54,8 +57,9 @@ class SessionWriter {
     SessionWriter(const SessionWriter&) = delete;
     SessionWriter& operator=(const SessionWriter&) = delete;
 
-    // Creates (truncates) `path` and writes the header. Throws std::runtime_error naming the
-    // file and the system error.
+    // Creates `path` (truncates it only with options.replace_existing) and writes the header.
+    // Throws std::runtime_error naming the file and the system error ("already exists" when
+    // the file is there and replacing was not asked for).
     void open(const std::filesystem::path& path, const RecordingInfo& info,
               WriterOptions options = {});
     bool is_open() const;

@@ -1,0 +1,201 @@
+// The workstation driven as a user drives it: mouse clicks on the tabs, the wheel and drags on
+// the plots, keys, and file after file opened while the previous one is shown (the second open
+// crashed: a plot's range change reached another plot still holding the freed session). The
+// ASan build runs these too, where any read of a freed session fails the test.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <QAbstractSpinBox>
+#include <QComboBox>
+#include <QScrollArea>
+#include <QScrollBar>
+#include <QTabBar>
+#include <QTabWidget>
+#include <QWheelEvent>
+
+#include <gtest/gtest.h>
+
+#include "connection_panel.hpp"
+#include "imuwb/sim/sample_session.hpp"
+#include "live_page.hpp"
+#include "main_window.hpp"
+#include "overview_view.hpp"
+#include "session_document.hpp"
+#include "ui_test_util.hpp"
+
+namespace {
+
+using imuwb::ui::Group;
+using imuwb::ui::MainWindow;
+using imuwb::ui::TimeSeriesPlot;
+
+constexpr int kLoadTimeoutMs = 60000;
+// Linked axes: every plot shows the same time span, to the axis' own rounding.
+constexpr double kSameRangeRel = 1e-9;
+
+imuwb::ui::WindowOptions analysis_only() {
+    imuwb::ui::WindowOptions o;
+    o.live = false;
+    o.confirm_close = false;
+    o.restore_settings = false;
+    return o;
+}
+
+bool wait_analysed(MainWindow& w, const std::filesystem::path& p) {
+    return imuwb::test::wait_for(
+        [&] {
+            const auto s = w.document()->session();
+            return s && s->source_path == p.string() && !w.document()->busy() &&
+                   w.document()->report();
+        },
+        kLoadTimeoutMs);
+}
+
+void wheel(QWidget* target, QPoint at, int clicks) {
+    QWheelEvent e(QPointF(at), QPointF(target->mapToGlobal(at)), QPoint(), QPoint(0, 120 * clicks),
+                  Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(target, &e);
+}
+
+std::vector<TimeSeriesPlot*> shown_plots(MainWindow& w) {
+    std::vector<TimeSeriesPlot*> out;
+    for (Group g : imuwb::ui::kGroups)
+        if (auto* p = w.overview()->plot(g); p->traceCount() > 0) out.push_back(p);
+    return out;
+}
+
+::testing::AssertionResult same_span(const std::vector<TimeSeriesPlot*>& plots) {
+    for (auto* p : plots) {
+        const double a = plots.front()->visibleBegin(), b = plots.front()->visibleEnd();
+        const double tol = kSameRangeRel * std::max(1.0, std::abs(b - a));
+        if (std::abs(p->visibleBegin() - a) > tol || std::abs(p->visibleEnd() - b) > tol)
+            return ::testing::AssertionFailure()
+                   << p->objectName().toStdString() << " shows " << p->visibleBegin() << ".."
+                   << p->visibleEnd() << " s, the first plot " << a << ".." << b << " s";
+    }
+    return ::testing::AssertionSuccess();
+}
+
+void click_every_tab(MainWindow& w) {
+    auto* tabs = w.findChild<QTabWidget*>(QStringLiteral("pages"));
+    ASSERT_NE(tabs, nullptr);
+    QTabBar* bar = tabs->tabBar();
+    for (int i = 0; i < tabs->count(); ++i) {
+        if (!tabs->isTabEnabled(i) || !tabs->isTabVisible(i)) continue;
+        QTest::mouseClick(bar, Qt::LeftButton, Qt::NoModifier, bar->tabRect(i).center());
+        EXPECT_EQ(tabs->currentIndex(), i) << "a click on tab " << i << " did not show it";
+        QTest::qWait(20);  // a paint of the page
+    }
+    tabs->setCurrentWidget(w.overview());
+}
+
+// Zooms with the wheel, pans with a middle-button drag and the arrow keys, draws a zoom band with
+// the left button, and resets with a double click and Home: the linked plots follow every time.
+void use_the_plots(MainWindow& w, const std::string& file) {
+    const auto plots = shown_plots(w);
+    ASSERT_FALSE(plots.empty()) << file << ": nothing plotted";
+    TimeSeriesPlot* p = plots.front();
+    QWidget* vp = p->viewport();
+    const QPoint mid = vp->rect().center();
+    const double full = p->visibleEnd() - p->visibleBegin();
+    wheel(vp, mid, 2);
+    EXPECT_LT(p->visibleEnd() - p->visibleBegin(), full * 0.9)
+        << file << ": the wheel did not zoom";
+    EXPECT_TRUE(same_span(plots)) << file << " after the wheel";
+    const double before = p->visibleBegin();
+    QTest::mousePress(vp, Qt::MiddleButton, Qt::NoModifier, mid);
+    QTest::mouseMove(vp, mid + QPoint(-60, 0));
+    QTest::mouseRelease(vp, Qt::MiddleButton, Qt::NoModifier, mid + QPoint(-60, 0));
+    EXPECT_NE(p->visibleBegin(), before) << file << ": the drag did not pan";
+    EXPECT_TRUE(same_span(plots)) << file << " after the drag";
+    p->setFocus();
+    QTest::keyClick(vp, Qt::Key_Left);
+    QTest::keyClick(p, Qt::Key_Plus);
+    EXPECT_TRUE(same_span(plots)) << file << " after the keys";
+    QTest::mouseDClick(vp, Qt::LeftButton, Qt::NoModifier, mid);
+    QTest::keyClick(p, Qt::Key_Home);
+    EXPECT_NEAR(p->visibleEnd() - p->visibleBegin(), p->fullEnd() - p->fullBegin(),
+                1e-6 * std::max(1.0, full))
+        << file << ": Home did not show the whole record";
+    EXPECT_TRUE(same_span(plots)) << file << " after Home";
+}
+
+}  // namespace
+
+TEST(UserInput, OpeningFileAfterFileWhilePlotsAreZoomedNeverReadsTheOldSession) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(txt, "vnymr-course-sample/imu_data.txt");
+    IMUWB_REQUIRE_SHARED(bag, "ros1-bag-custom-msg/nitin.bag");
+    IMUWB_REQUIRE_SHARED(csv, "csv-export/stationary_data_5min_0.csv");
+    IMUWB_REQUIRE_SHARED(mat, "matlab/stationary_imu_data.mat");
+    const auto sample = imuwb::sim::sample_session_path();
+    ASSERT_FALSE(sample.empty()) << "the bundled sample session is not in the build tree";
+    // Different durations, so every open changes the time axes (the path that crashed), and the
+    // first file again at the end.
+    const std::vector<std::filesystem::path> files = {txt, sample, bag, csv, mat, txt};
+    MainWindow w(nullptr, analysis_only());
+    w.resize(1280, 720);
+    w.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        const std::string name = files[i].filename().string();
+        if (i > 0) {
+            // Zoomed into the previous file, as a user is when they open the next one.
+            const auto plots = shown_plots(w);
+            ASSERT_FALSE(plots.empty());
+            wheel(plots.front()->viewport(), plots.front()->viewport()->rect().center(), 1);
+        }
+        w.openFile(QString::fromStdString(files[i].string()));
+        ASSERT_TRUE(wait_analysed(w, files[i])) << name << ": " << w.statusText().toStdString();
+        const auto s = w.document()->session();
+        const auto plots = shown_plots(w);
+        ASSERT_FALSE(plots.empty()) << name;
+        for (auto* p : plots) {
+            // Every plot shows the new record, not a leftover range of the previous one.
+            EXPECT_NEAR(p->fullEnd(), s->time_s.back(), 1e-9 * std::max(1.0, s->time_s.back()))
+                << name << " " << p->objectName().toStdString();
+            EXPECT_GT(p->series(0)->count(), 1) << name;
+        }
+        EXPECT_TRUE(same_span(plots)) << name << " after opening";
+        click_every_tab(w);
+        use_the_plots(w, name);
+    }
+}
+
+TEST(UserInput, TheWheelOverAnUnfocusedDeviceSettingScrollsThePanelInstead) {
+    imuwb::test::ui_app();
+    imuwb::ui::WindowOptions o;
+    o.confirm_close = false;
+    o.restore_settings = false;
+    MainWindow w(nullptr, o);
+    w.resize(1024, 560);  // the side panel needs its scroll bar
+    w.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    auto* panel = w.live()->findChild<QScrollArea*>(QStringLiteral("liveSidePanel"));
+    ASSERT_NE(panel, nullptr);
+    auto* rate = w.live()->findChild<QComboBox*>(QStringLiteral("asyncRate"));
+    ASSERT_NE(rate, nullptr);
+    ASSERT_GT(rate->count(), 2);
+    QScrollBar* bar = panel->verticalScrollBar();
+    ASSERT_GT(bar->maximum(), 0) << "the panel fits: the test would not show a scroll";
+    rate->setCurrentIndex(1);
+    bar->setValue(bar->maximum() / 2);
+    const int scrolled_from = bar->value();
+    wheel(rate, rate->rect().center(), -1);
+    EXPECT_EQ(rate->currentIndex(), 1) << "the wheel changed the output rate of an unfocused box";
+    EXPECT_NE(bar->value(), scrolled_from) << "the wheel over the box did not scroll the panel";
+    // Every combo and spin box of the panel is guarded the same way.
+    for (auto* c : panel->widget()->findChildren<QComboBox*>())
+        EXPECT_EQ(c->focusPolicy(), Qt::StrongFocus) << c->objectName().toStdString();
+    for (auto* s : panel->widget()->findChildren<QAbstractSpinBox*>())
+        EXPECT_EQ(s->focusPolicy(), Qt::StrongFocus) << s->objectName().toStdString();
+    // Clicked into, the box takes the wheel as usual.
+    QApplication::setActiveWindow(&w);
+    ASSERT_TRUE(QTest::qWaitForWindowActive(&w));
+    rate->setFocus(Qt::MouseFocusReason);
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return rate->hasFocus(); }, 2000));
+    wheel(rate, rate->rect().center(), -1);
+    EXPECT_NE(rate->currentIndex(), 1) << "a focused box ignored the wheel";
+}
