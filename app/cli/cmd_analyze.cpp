@@ -35,7 +35,8 @@ namespace {
 
 std::string with_customary(const noise::TermEstimate& e, noise::SensorQuantity q) {
     if (!e.resolved) return "unresolved";
-    std::string s = num(e.value, 4) + " +- " + num(e.uncertainty, 2) + " " + e.unit;
+    std::string s = (e.note.empty() ? "" : "*") + num(e.value, 4) + " +- " + num(e.uncertainty, 2) +
+                    " " + e.unit;
     if (const char* u = noise::customary_unit(q, e.term)) {
         try {
             s += " (" + num(noise::convert(e.value, e.unit, u), 4) + " " + u + ")";
@@ -65,6 +66,12 @@ void print_noise(const pipeline::AnalysisReport& r, Io& io) {
                    f.resolved ? num(f.tau_lo, 3) + ".." + num(f.tau_hi, 3) + " s" : f.reason});
         }
         t.print(io.out);
+        for (const auto* m : {&n.fit, &n.slope})
+            for (const auto& e : m->terms)
+                if (e.resolved && !e.note.empty())
+                    io.out << "  * " << m->method << " " << noise::symbol(e.term) << ": " << e.note
+                           << "\n";
+        if (n.fit.periodic.found) io.out << "  " << noise::describe(n.fit.periodic) << "\n";
         io.out << "  sigma_min " << num(n.sigma_min, 4) << " at tau " << num(n.tau_at_min, 4)
                << " s" << (n.minimum_is_interior ? "" : " (the curve never flattens: last point)")
                << "; B = sigma_min / 0.664 = " << num(n.b_from_sigma_min, 4) << "\n";
@@ -105,6 +112,7 @@ int cmd_analyze(const std::vector<std::string>& argv, Io& io) {
     if (!report.datasheet_model.empty()) io.out << "; datasheet " << report.datasheet_model;
     io.out << "\n\n";
     print_noise(report, io);
+    if (report.tau0 > 0) io.out << "note: " << noise::lower_asymptote_rule(report.tau0) << "\n";
     for (const auto& n : report.notes)
         io.out << "note: " << n << "\n";
     return kExitOk;

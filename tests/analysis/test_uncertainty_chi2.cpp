@@ -175,3 +175,22 @@ TEST(ConfidenceInterval, MatchesTheChiSquareDefinition) {
     EXPECT_NEAR(ci.lo, std::sqrt(10.0 / 20.4832), 1e-5);
     EXPECT_NEAR(ci.hi, std::sqrt(10.0 / 3.24697), 1e-5);
 }
+
+// Every edf the product meets, finely spaced: the inverse is finite and inverts the CDF. The
+// lower-tail inverse once diverged for edf 3825-3870 (a start far off for large a, a Newton
+// step into overflow), leaving Allan points with no upper confidence bound (hi = 0) in real
+// recordings.
+TEST(Chi2Quantile, InvertsTheCdfForEveryEdfFromOneToAMillion) {
+    constexpr double kRoundTripRel = 1e-9;
+    int checked = 0;
+    for (double p : {0.0005, 0.001, 0.158655253931457, 0.5, 0.841344746068543, 0.999}) {
+        for (double dof = 1.0; dof < 1e6; dof *= 1.0007) {
+            const double q = ia::chi2_quantile(p, dof);
+            ASSERT_TRUE(q > 0 && std::isfinite(q)) << "p " << p << " dof " << dof << ": " << q;
+            const double back = p <= 0.5 ? ia::chi2_cdf(q, dof) : 1.0 - ia::chi2_sf(q, dof);
+            ASSERT_NEAR(back, p, kRoundTripRel * std::max(p, 1e-3)) << "p " << p << " dof " << dof;
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 100000);
+}

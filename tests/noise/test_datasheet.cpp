@@ -183,16 +183,9 @@ TEST(Datasheet, CompareGivesRatioVerdictAndBothUnits) {
     NoiseParams m;
     m.quantity = SensorQuantity::AngularRate;
     const double spec_n = 0.0035 * std::numbers::pi / 180.0;  // rad/s/sqrt(Hz), by hand
-    m.fit[Term::RandomWalk] = {Term::RandomWalk,
-                               true,
-                               "",
-                               0.5 * spec_n,
-                               0.01 * spec_n,
-                               std::nan(""),
-                               "rad/s/sqrt(Hz)",
-                               0.01,
-                               10,
-                               20};
+    m.fit[Term::RandomWalk] = {
+        Term::RandomWalk, true, "", 0.5 * spec_n, 0.01 * spec_n, std::nan(""),
+        "rad/s/sqrt(Hz)", 0.01, 10, 20,           std::nan(""),  ""};
     m.fit[Term::RateRandomWalk].resolved = false;
     m.fit[Term::RateRandomWalk].reason = "not detectable";
     m.slope[Term::RateRandomWalk].resolved = false;

@@ -174,3 +174,35 @@ TEST(NoiseExact, RejectsFailedOrForeignResults) {
     few.points.resize(2);
     EXPECT_EQ(estimate_noise(few, SensorQuantity::AngularRate).status, imuwb::Status::Error);
 }
+
+TEST(NoiseExact, AShortPeriodicCurveIsFittedWithoutCrashing) {
+    // The Allan points of 10 s of a 7-sample sawtooth at 40 Hz (tests/ui's dropped CSV): NNLS
+    // once emptied its passive set in one step and ran a QR of no columns (SIGSEGV).
+    const double rows[][7] = {{0.025, 1, 399, 0.000173205, 312.47, 0.000166673, 0.000180571},
+                              {0.05, 2, 397, 0.000179779, 212.27, 0.000171653, 0.00018918},
+                              {0.1, 4, 393, 0.000127566, 203.18, 0.000121682, 0.000134395},
+                              {0.2, 8, 385, 2.16506e-05, 65.292, 1.99808e-05, 2.38238e-05},
+                              {0.4, 16, 369, 2.24677e-05, 33.341, 2.01563e-05, 2.58137e-05},
+                              {0.8, 32, 337, 1.59476e-05, 16.089, 1.37491e-05, 1.97069e-05},
+                              {1.6, 64, 273, 2.70633e-06, 7.248, 2.20853e-06, 3.82897e-06}};
+    AllanResult a;
+    a.tau0 = 0.025;
+    a.samples = 400;
+    for (const auto& row : rows) {
+        AllanPoint p;
+        p.tau = row[0];
+        p.m = static_cast<std::int64_t>(row[1]);
+        p.n = static_cast<std::int64_t>(row[2]);
+        p.dev = row[3];
+        p.edf = row[4];
+        p.lo = row[5];
+        p.hi = row[6];
+        a.points.push_back(p);
+    }
+    const auto r = estimate_noise(a, SensorQuantity::AngularRate);
+    ASSERT_EQ(r.status, imuwb::Status::Ok) << r.message;
+    for (const MethodResult* m : {&r.fit, &r.slope})
+        for (const auto& e : m->terms)
+            EXPECT_TRUE(e.resolved ? std::isfinite(e.value) : !e.reason.empty())
+                << m->method << " " << symbol(e.term);
+}

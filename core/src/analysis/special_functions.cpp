@@ -107,9 +107,12 @@ double gamma_inv_tail(double a, double target, bool lower) {
     const double wh = 1.0 - s + z * std::sqrt(s);
     double x = wh > 0.0 ? 0.5 * nu * wh * wh * wh : 0.0;
     if (lower) {
-        // Small-x start from P(a, x) ~ x^a / Gamma(a + 1); better for small a or far left tail.
+        // Small-x start from P(a, x) ~ x^a / Gamma(a + 1); better for small a (for large a it
+        // is far off: a = 1924, p = 0.16 started at 709 instead of 1880, where the density
+        // underflows and Newton jumped to 3e307, then to infinity: edf 3825-3870 had no upper
+        // confidence bound).
         const double xs = std::exp((std::log(target) + log_gamma(a + 1.0)) / a);
-        if (x <= 0.0 || (xs < 0.5 * a && xs < x)) x = xs;
+        if (x <= 0.0 || (a < 10.0 && xs < 0.5 * a && xs < x)) x = xs;
     } else if (x <= 0.0) {
         x = a;
     }
@@ -129,6 +132,7 @@ double gamma_inv_tail(double a, double target, bool lower) {
         }
         const double density = a * power_factor(a, x) / x;  // x^(a-1) e^-x / Gamma(a)
         double next;
+        // A step of more than a factor 4 is not Newton's region: bisect instead.
         if (density > 0.0 && std::isfinite(density)) {
             const double delta = (lower ? f : -f) / density;  // Newton step for P
             const double curv = (a - 1.0) / x - 1.0;          // f'' / f' for P
@@ -137,13 +141,14 @@ double gamma_inv_tail(double a, double target, bool lower) {
         } else {
             next = kNaN;
         }
-        if (!(next > lo && next < hi)) {  // out of the bracket: bisect (geometrically)
+        if (!(next > lo && next < hi) || next > 4.0 * x + 1.0 || next < 0.25 * x) {
+            // Out of the bracket, or too far: bisect (geometrically, without overflow).
             if (std::isinf(hi)) {
                 next = 2.0 * x + 1.0;
             } else if (lo == 0.0) {
                 next = 0.5 * hi;
             } else {
-                next = std::sqrt(lo * hi);
+                next = std::exp(0.5 * (std::log(lo) + std::log(hi)));
             }
         }
         if (std::fabs(next - x) <= 4.0 * kEps * x) return next;

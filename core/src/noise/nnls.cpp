@@ -16,6 +16,9 @@ Eigen::VectorXd solve_passive(const Eigen::MatrixXd& A, const Eigen::VectorXd& b
     std::vector<Eigen::Index> cols;
     for (Eigen::Index j = 0; j < A.cols(); ++j)
         if (passive[static_cast<std::size_t>(j)]) cols.push_back(j);
+    // Every column can leave the passive set in one inner step: a QR of no columns reads out of
+    // bounds (Eigen's pivot search on an empty vector), so the solution is zero.
+    if (cols.empty()) return Eigen::VectorXd::Zero(A.cols());
     Eigen::MatrixXd Ap(A.rows(), static_cast<Eigen::Index>(cols.size()));
     for (std::size_t k = 0; k < cols.size(); ++k)
         Ap.col(static_cast<Eigen::Index>(k)) = A.col(cols[k]);
@@ -35,6 +38,12 @@ NnlsResult nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, int max_iter
     if (n == 0 || A.rows() == 0 || A.rows() != b.size()) {
         r.converged = n == 0;
         r.residual_norm = b.norm();
+        return r;
+    }
+    // A NaN or infinity (weights of a curve that is nearly zero somewhere) would make the QR's
+    // pivot search read out of bounds: no solution instead.
+    if (!A.allFinite() || !b.allFinite()) {
+        r.residual_norm = std::numeric_limits<double>::quiet_NaN();
         return r;
     }
     if (max_iterations <= 0) max_iterations = static_cast<int>(3 * n + 10);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "imuwb/analysis/uncertainty.hpp"
 #include "noise/detail.hpp"
 
 namespace imuwb::noise {
@@ -97,6 +98,31 @@ double model_avar(const std::array<double, kTermCount>& params, double tau) noex
     return s;
 }
 
+std::string describe(const PeriodicTerm& p) {
+    if (!p.found) return "no sinusoid: " + p.reason;
+    using detail::fmt;
+    std::string s = "sinusoid " + fmt(p.frequency_hz) + " Hz (period " + fmt(1.0 / p.frequency_hz) +
+                    " s), amplitude " + fmt(p.amplitude);
+    if (std::isfinite(p.amplitude_uncertainty)) s += " +- " + fmt(p.amplitude_uncertainty, 2);
+    return s + " " + p.unit + ", bump top at tau " + fmt(p.tau_peak) +
+           " s (kept out of the noise terms)";
+}
+
+std::string lower_asymptote_rule(double tau0) {
+    return "every term is a lower asymptote: its line stays under the curve's 99.9 % upper "
+           "bound from tau = " +
+           detail::fmt(detail::kBoundMinFactor * tau0) +
+           " s (10 samples) on; below that the sensor's own low-pass filter may pull the curve "
+           "under the white-noise line";
+}
+
+double periodic_dev(double frequency_hz, double tau) noexcept {
+    const double x = std::numbers::pi * frequency_hz * tau;
+    if (!(x > 0)) return 0.0;
+    const double s = std::sin(x);
+    return s * s / x;
+}
+
 namespace detail {
 
 std::vector<Pt> usable_points(const analysis::AllanResult& allan) {
@@ -110,31 +136,67 @@ std::vector<Pt> usable_points(const analysis::AllanResult& allan) {
         q.dev = p.dev;
         q.n = p.n;
         q.edf = p.edf;
+        // NIST SP 1065 Table 5, OADEV, white FM:
+        //   edf = [3(N-1)/(2m) - 2(N-2)/N] * 4m^2 / (4m^2 + 5), N phase points.
+        const double mf = static_cast<double>(std::max<std::int64_t>(p.m, 1));
+        const double Nph = allan.samples > 0 ? static_cast<double>(allan.samples) + 1.0
+                                             : static_cast<double>(p.n) + 2.0 * mf;
+        const double white_fm =
+            std::max(1.0, (3.0 * (Nph - 1.0) / (2.0 * mf) - 2.0 * (Nph - 2.0) / Nph) * 4.0 * mf *
+                              mf / (4.0 * mf * mf + 5.0));
         if (!(q.edf > 0.0) || !std::isfinite(q.edf)) {
-            // NIST SP 1065 Table 5, OADEV, white FM:
-            //   edf = [3(N-1)/(2m) - 2(N-2)/N] * 4m^2 / (4m^2 + 5), N phase points.
-            const double m = static_cast<double>(std::max<std::int64_t>(p.m, 1));
-            const double N = allan.samples > 0 ? static_cast<double>(allan.samples) + 1.0
-                                               : static_cast<double>(p.n) + 2.0 * m;
-            q.edf = std::max(1.0, (3.0 * (N - 1.0) / (2.0 * m) - 2.0 * (N - 2.0) / N) * 4.0 * m *
-                                      m / (4.0 * m * m + 5.0));
+            q.edf = white_fm;
             q.edf_fallback = true;
         }
+        // A rate record's point gets no more edf than white rate noise would give it (the most
+        // of any FM noise): a PM type identified on a bump or a sinusoid gave 500 times that.
+        q.edf = std::min(q.edf, white_fm);
         // The upper end of the interval; without one, a 2-sigma chi-square approximation.
         q.hi = p.hi > p.dev ? p.hi : p.dev * (1.0 + 2.0 / std::sqrt(2.0 * q.edf));
+        q.m = p.m > 0 ? static_cast<double>(p.m)
+                      : (allan.tau0 > 0 ? std::round(p.tau / allan.tau0) : 0.0);
+        const double q001 = analysis::chi2_quantile(1.0 - kBoundConfidence, q.edf);
+        q.bound = q001 > 0 && std::isfinite(q001) ? p.dev * std::sqrt(q.edf / q001) : q.hi;
+        q.bound = std::max(q.bound, q.hi);
         pts.push_back(q);
     }
     std::sort(pts.begin(), pts.end(), [](const Pt& a, const Pt& b) { return a.tau < b.tau; });
     return pts;
 }
 
+namespace {
+bool checked(const std::vector<Pt>& pts, const Pt& p) {
+    const bool any =
+        std::any_of(pts.begin(), pts.end(), [](const Pt& q) { return q.m >= kBoundMinFactor; });
+    return !any || p.m >= kBoundMinFactor;
+}
+}  // namespace
+
 double curve_upper_bound(const std::vector<Pt>& pts, Term t) {
     double best = kNaN;
     for (const auto& p : pts) {
-        const double b = p.hi / std::sqrt(term_basis(t, p.tau));
+        if (!checked(pts, p)) continue;
+        const double b = p.bound / std::sqrt(term_basis(t, p.tau));
         if (std::isnan(best) || b < best) best = b;
     }
     return best;
+}
+
+BoundCheck bound_check(const std::vector<Pt>& pts, Term t, double value) {
+    BoundCheck worst{-1.0, kNaN};
+    for (const auto& p : pts) {
+        if (!checked(pts, p)) continue;
+        const double ratio = value * std::sqrt(term_basis(t, p.tau)) / p.bound;
+        if (ratio > worst.ratio) worst = {ratio, p.tau};
+    }
+    return worst;
+}
+
+std::string bound_note() {
+    return "every reported term is a lower asymptote: its sigma(tau) line stays under the "
+           "curve's one-sided 99.9 % upper confidence bound at every tau with m >= 10 (below "
+           "m = 10 the sensor's own low-pass filter may pull the curve under the white-noise "
+           "line, so those points are not held against a term)";
 }
 
 TermEstimate unresolved(Term t, SensorQuantity q, std::string reason, double upper_bound) {
@@ -148,6 +210,7 @@ TermEstimate unresolved(Term t, SensorQuantity q, std::string reason, double upp
     e.unit = si_unit(t, q);
     e.tau_lo = kNaN;
     e.tau_hi = kNaN;
+    e.evidence = kNaN;
     return e;
 }
 
@@ -203,8 +266,9 @@ NoiseParams estimate_noise(const analysis::AllanResult& allan, SensorQuantity qu
     }
     r.b_from_sigma_min = r.sigma_min / kFlickerFloor;
     r.minimum_is_interior = imin + 1 < pts.size() && imin > 0;
-    r.slope = slope_method(allan, quantity, options);
     r.fit = fit_method(allan, quantity, options);
+    r.slope =
+        slope_method(allan, quantity, options, r.fit.periodic.found ? &r.fit.periodic : nullptr);
     return r;
 }
 

@@ -1,5 +1,7 @@
 #include "imuwb/pipeline/json.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace imuwb::pipeline {
@@ -116,6 +118,23 @@ json term_json(const noise::TermEstimate& t) {
         j["reason"] = t.reason;
         j["upper_bound"] = number(t.upper_bound);
     }
+    if (!t.note.empty()) j["note"] = t.note;
+    if (std::isfinite(t.evidence)) j["evidence"] = number(std::min(t.evidence, 1e12));
+    return j;
+}
+
+json periodic_json(const noise::PeriodicTerm& p) {
+    json j = {{"found", p.found}, {"unit", p.unit}};
+    if (p.found) {
+        j["frequency_hz"] = number(p.frequency_hz);
+        j["period_s"] = number(1.0 / p.frequency_hz);
+        j["amplitude"] = number(p.amplitude);
+        j["amplitude_uncertainty"] = number(p.amplitude_uncertainty);
+        j["tau_peak"] = number(p.tau_peak);
+        j["evidence"] = number(p.deviance_gain);
+    } else {
+        j["reason"] = p.reason;
+    }
     return j;
 }
 
@@ -124,7 +143,10 @@ json method_json(const noise::MethodResult& m) {
     for (const auto& t : m.terms)
         terms[noise::symbol(t.term)] = term_json(t);
     json j = {{"method", m.method}, {"terms", std::move(terms)}, {"notes", m.notes}};
-    if (m.method == "fit") j["chi2_per_dof"] = number(m.chi2_per_dof);
+    if (m.method == "fit") {
+        j["chi2_per_dof"] = number(m.chi2_per_dof);
+        j["periodic"] = periodic_json(m.periodic);
+    }
     return j;
 }
 

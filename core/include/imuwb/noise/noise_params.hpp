@@ -55,11 +55,41 @@ struct TermEstimate {
     double tau_lo = 0.0;       // tau range the value was read from (s); NaN when not resolved
     double tau_hi = 0.0;
     std::size_t points = 0;  // Allan points used
+    // fit: how much the data need the term, the likelihood-ratio statistic of keeping it
+    // (deviance gain, deflated; fit_method); NaN for the slope method.
+    double evidence = 0.0;
+    std::string note;  // how the value was limited, when it was (empty otherwise)
 };
+
+// A sinusoidal disturbance of the rate (IEEE 952 Annex C, sinusoidal noise: an HVAC cycle, a
+// table's sway): sigma^2(tau) = A^2 (sin^2(pi f tau) / (pi f tau))^2, a bump peaking at
+// 0.371 / f with 0.7246 A, then falling as 1/tau. Found by the fit (frequency by search,
+// amplitude with the other terms), kept when the data need it (the same likelihood-ratio test),
+// and kept out of the Q, N, B, K, R read-off of both methods.
+struct PeriodicTerm {
+    bool found = false;
+    std::string reason;                  // why none was kept (when not found)
+    double frequency_hz = 0.0;           // NaN when not found
+    double amplitude = 0.0;              // of the rate sinusoid, SI (unit); NaN when not found
+    double amplitude_uncertainty = 0.0;  // 1-sigma
+    double tau_peak = 0.0;               // 0.371 / f (s)
+    double deviance_gain = 0.0;          // what it improves the fit by (deflated deviance)
+    std::string unit;                    // rad/s, m/s^2, T
+};
+// One line for people (CLI, GUI, report): "sinusoid 0.0415 Hz (period 24.1 s), amplitude
+// 0.000588 +- 6.8e-05 rad/s, bump top at tau 8.93 s", or why none was kept.
+std::string describe(const PeriodicTerm& p);
+// What the bound on every term means, once for every output.
+std::string lower_asymptote_rule(double tau0);
+// tau of the bump's top: x = pi f tau maximising sin^2(x) / x.
+inline constexpr double kPeriodicPeakX = 1.16556;
+// sigma of a sinusoid of amplitude 1 at frequency f (the basis is its square).
+double periodic_dev(double frequency_hz, double tau) noexcept;
 
 struct MethodResult {
     std::string method;  // "slope" or "fit"
     std::array<TermEstimate, kTermCount> terms;
+    PeriodicTerm periodic;  // fit: the sinusoid it found (or why none); slope: the one it avoided
     std::vector<std::string> notes;  // how the numbers were obtained (weights, scaling, ...)
     double chi2_per_dof = 0.0;       // fit only: weighted residual per degree of freedom
 
@@ -74,6 +104,7 @@ struct NoiseOptions {
     std::size_t min_span_points = 2;  // a span needs this many points ...
     double min_span_ratio = 2.0;      // ... and tau_hi / tau_lo at least this
     double significance = 2.0;        // fit: a term is resolved when value > significance * sigma
+    bool find_periodic = true;        // fit: look for a sinusoidal disturbance
     int reweight_iterations = 6;      // fit: iteratively re-weighted least squares passes
 };
 
@@ -106,8 +137,10 @@ NoiseParams estimate_noise(const analysis::AllanResult& allan, SensorQuantity qu
                            const NoiseOptions& options = {});
 
 // The two methods on their own (estimate_noise calls both).
+// `avoid`: a sinusoid found by the fit; the slope method reads no span where it is more than a
+// tenth of the curve.
 MethodResult slope_method(const analysis::AllanResult& allan, SensorQuantity quantity,
-                          const NoiseOptions& options = {});
+                          const NoiseOptions& options = {}, const PeriodicTerm* avoid = nullptr);
 MethodResult fit_method(const analysis::AllanResult& allan, SensorQuantity quantity,
                         const NoiseOptions& options = {});
 
