@@ -22,7 +22,7 @@ pipeline::AnalyzeOptions analysis_options(const Args& args) {
     }
     if (auto ci = args.value("ci")) ao.ci_level = parse_ci(*ci);
     opt.datasheet = args.value_or("datasheet", "");
-    parse_range(args, opt.t_begin, opt.t_end);
+    opt.auto_range = parse_range(args, opt.t_begin, opt.t_end);
     return opt;
 }
 

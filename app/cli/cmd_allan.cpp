@@ -62,7 +62,7 @@ int cmd_allan(const std::vector<std::string>& argv, Io& io) {
     } else if (input != "rate") {
         throw std::invalid_argument("--input expects rate or phase, got '" + input + "'");
     }
-    parse_range(args, opt.t_begin, opt.t_end);
+    opt.auto_range = parse_range(args, opt.t_begin, opt.t_end);
 
     auto in = open_input("allan", args.positional()[0], args, io);
     if (auto c = args.value("channels")) {

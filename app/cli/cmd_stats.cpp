@@ -33,7 +33,7 @@ int cmd_stats(const std::vector<std::string>& argv, Io& io) {
     pipeline::AnalyzeOptions opt;
     opt.allan = false;
     opt.noise = false;
-    parse_range(args, opt.t_begin, opt.t_end);
+    opt.auto_range = parse_range(args, opt.t_begin, opt.t_end);
     if (auto c = args.value("channels")) {
         opt.channels = parse_channels(*c);
     } else if (!in.columns.empty()) {

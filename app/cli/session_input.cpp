@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "imuwb/io/open.hpp"
+#include "imuwb/pipeline/quantity.hpp"
 
 namespace imuwb::cli {
 namespace {
@@ -34,8 +35,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
 
 }  // namespace
 
-const std::set<std::string> kInputOptions = {"rate",        "topic",     "variable", "column",
-                                             "time-column", "time-unit", "range"};
+const std::set<std::string> kInputOptions = {
+    "rate", "topic", "variable", "column", "time-column", "time-unit", "range", "quantity", "unit"};
 
 OpenedSession open_input(const std::string& command, const std::string& file, const Args& args,
                          Io& io) {
@@ -80,12 +81,26 @@ OpenedSession open_input(const std::string& command, const std::string& file, co
                                         ": no such column (the file has: " + have + ")");
         }
     }
+    const auto quantity = args.value("quantity");
+    const auto unit = args.value("unit");
+    if (unit && !quantity)
+        throw std::invalid_argument(
+            "--unit needs --quantity gyro|accel|mag (what the columns "
+            "measure)");
+    if (quantity) {
+        session::Quantity q{};
+        if (!pipeline::parse_quantity(*quantity, q))
+            throw std::invalid_argument("--quantity expects gyro, accel or mag, got '" + *quantity +
+                                        "'");
+        pipeline::assign_quantity(out.session, out.columns, q, unit.value_or(""));
+    }
     return out;
 }
 
-void parse_range(const Args& args, std::optional<double>& t0, std::optional<double>& t1) {
+bool parse_range(const Args& args, std::optional<double>& t0, std::optional<double>& t1) {
     auto r = args.value("range");
-    if (!r) return;
+    if (!r) return false;
+    if (*r == "auto") return true;
     const auto colon = r->find(':');
     if (colon == std::string::npos)
         throw std::invalid_argument("--range expects T0:T1 (seconds), got '" + *r + "'");
@@ -93,6 +108,7 @@ void parse_range(const Args& args, std::optional<double>& t0, std::optional<doub
     if (!a.empty()) t0 = to_number(a, "--range");
     if (!b.empty()) t1 = to_number(b, "--range");
     if (t0 && t1 && *t1 <= *t0) throw std::invalid_argument("--range: T1 must be after T0");
+    return false;
 }
 
 std::vector<std::string> parse_channels(const std::string& list) {

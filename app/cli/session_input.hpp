@@ -32,7 +32,11 @@ extern const std::set<std::string> kInputOptions;
     "  --column C[,C..]   CSV/text: analyse these file columns (names or 1-based indices)\n"       \
     "  --time-column C    CSV/text: the time column, '-' for none (then --rate applies)\n"         \
     "  --time-unit U      CSV/text: s, ms, us or ns (default: detected)\n"                         \
-    "  --range T0:T1      only the samples from T0 to T1 seconds after the first (T0: or :T1)\n"
+    "  --quantity Q       what the --column columns (default: every unnamed one) measure: gyro,\n" \
+    "                     accel or mag; their noise terms are then read\n"                         \
+    "  --unit U           the unit of those columns (default SI: rad/s, m/s^2, T), e.g. deg/s\n"   \
+    "  --range T0:T1      only the samples from T0 to T1 seconds after the first (T0: or :T1);\n"  \
+    "                     auto: the longest stationary part (disturbed windows left out)\n"
 
 struct OpenedSession {
     session::Session session;
@@ -45,7 +49,9 @@ OpenedSession open_input(const std::string& command, const std::string& file, co
                          Io& io);
 
 // "--range T0:T1" -> optional bounds. Throws std::invalid_argument on a malformed range.
-void parse_range(const Args& args, std::optional<double>& t0, std::optional<double>& t1);
+// --range T0:T1 (either side may be empty); true for --range auto (the longest stationary part,
+// pipeline::AnalyzeOptions::auto_range).
+bool parse_range(const Args& args, std::optional<double>& t0, std::optional<double>& t1);
 
 // "--channels gyro,accel_x" -> channel names (groups gyro/accel/mag expand to their three axes).
 std::vector<std::string> parse_channels(const std::string& list);

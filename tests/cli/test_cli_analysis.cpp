@@ -133,3 +133,56 @@ TEST(CliAnalysis, StatsOnARawLogReportsTheLoaderAndTilt) {
     EXPECT_NE(r.out.find("gyro_x"), std::string::npos);
     EXPECT_NE(r.out.find("tilt"), std::string::npos);
 }
+
+// A bare column of numbers (one rate channel, as allantools users keep it) gets a quantity and a
+// unit: the noise terms are read, in SI, and the same whichever unit the column was written in.
+TEST(CliAnalysis, ABareColumnGetsAQuantityAndItsUnitIsConvertedToSi) {
+    constexpr double kSigmaRad = 2e-3;  // rad/s per sample, white
+    constexpr double kRate = 100.0;     // Hz
+    constexpr double kSameRel = 1e-9;   // the same numbers, whatever the unit
+    constexpr double kDeg = 180.0 / 3.141592653589793;
+    const auto rad = write_noise_column("cli_quantity_rad", kSigmaRad, 100000);
+    // The same samples in deg/s.
+    const auto deg = imuwb::test::scratch_dir("cli_quantity_deg") / "noise_deg.txt";
+    {
+        std::ifstream in(rad);
+        std::ofstream out(deg);
+        out.precision(17);
+        double v = 0;
+        while (in >> v)
+            out << v * kDeg << "\n";
+    }
+    // Without a quantity: the error names the column there is and says how to give one.
+    auto r = imuwb_run({"analyze", rad.string(), "--rate", "100"});
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("it has: col1"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--quantity"), std::string::npos) << r.err;
+    // --unit alone, and a unit of the wrong kind, are refused clearly.
+    r = imuwb_run({"analyze", rad.string(), "--rate", "100", "--unit", "deg/s"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--unit needs --quantity"), std::string::npos) << r.err;
+    r = imuwb_run(
+        {"analyze", rad.string(), "--rate", "100", "--quantity", "gyro", "--unit", "m/s^2"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("not a unit of rad/s"), std::string::npos) << r.err;
+    r = imuwb_run({"analyze", rad.string(), "--rate", "100", "--quantity", "speed"});
+    EXPECT_NE(r.err.find("--quantity expects gyro, accel or mag"), std::string::npos) << r.err;
+
+    auto noise_n = [](const std::string& out) {
+        const auto j = nlohmann::json::parse(out);
+        const auto& c = j["channels"][0];
+        EXPECT_EQ(c["quantity"], "angular_rate");
+        EXPECT_EQ(c["unit"], "rad/s");
+        return c["noise"]["fit"]["terms"]["N"]["value"].get<double>();
+    };
+    r = imuwb_run({"analyze", rad.string(), "--rate", "100", "--quantity", "gyro", "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const double n_rad = noise_n(r.out);
+    r = imuwb_run({"analyze", deg.string(), "--rate", "100", "--quantity", "gyro", "--unit",
+                   "deg/s", "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const double n_deg = noise_n(r.out);
+    EXPECT_NEAR(n_deg, n_rad, kSameRel * n_rad);
+    // White noise of sd s at rate f: N = s / sqrt(f); 100000 samples read it to about 1 %.
+    EXPECT_NEAR(n_rad, kSigmaRad / std::sqrt(kRate), 0.03 * kSigmaRad / std::sqrt(kRate));
+}

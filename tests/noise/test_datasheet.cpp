@@ -200,7 +200,10 @@ TEST(Datasheet, CompareGivesRatioVerdictAndBothUnits) {
     const auto& n = rows[0];
     ASSERT_TRUE(n.available);
     EXPECT_NEAR(n.ratio, 0.5, 1e-3);  // spec_si uses the unit layer, the truth is by hand
-    EXPECT_EQ(n.verdict, Verdict::Within);
+    // The VN-100's noise density is a typical figure: a ratio, never within or outside.
+    EXPECT_EQ(n.verdict, Verdict::Typical);
+    EXPECT_EQ(verdict_label(n), "0.50x typical");
+    EXPECT_EQ(n.text.find("within"), std::string::npos) << n.text;
     EXPECT_NEAR(n.measured_in_spec_unit, 0.00175, 1e-8);
     EXPECT_NE(n.text.find("deg/s/sqrt(Hz)"), std::string::npos) << n.text;
     EXPECT_NE(n.text.find("rad/s/sqrt(Hz)"), std::string::npos) << n.text;
@@ -223,6 +226,29 @@ TEST(Datasheet, CompareGivesRatioVerdictAndBothUnits) {
         if (c.spec.parameter == SpecParameter::BiasInstability) {
             EXPECT_EQ(c.verdict, Verdict::Marginal);
         }
+    // A minimum at the last point: the floor is not in the record, whatever the ratio says.
+    m.minimum_is_interior = false;
+    m.tau0 = 0.025;
+    m.samples = 36400;
+    m.tau_at_min = 227.4;
+    for (const auto& c : compare(m, *vn100->sensor("gyro")))
+        if (c.spec.parameter == SpecParameter::BiasInstability) {
+            EXPECT_EQ(c.verdict, Verdict::NotReached);
+            EXPECT_EQ(verdict_label(c), "not reached");
+            EXPECT_NE(c.reason.find("too short to see bias instability (needs > 1.82e+03 s)"),
+                      std::string::npos)
+                << c.reason;
+            EXPECT_NE(c.reason.find("(910 s)"), std::string::npos) << c.reason;
+        }
+    // A measured value a hair under a typical figure is not "marginal": the ratio only.
+    m.fit[Term::RandomWalk].value = 0.001372 / 0.001373 * spec_n;
+    m.fit[Term::RandomWalk].uncertainty = 0.05 * spec_n;
+    {
+        const auto again = compare(m, *vn100->sensor("gyro"));
+        ASSERT_EQ(again[0].spec.unit, "deg/s/sqrt(Hz)");
+        EXPECT_EQ(again[0].verdict, Verdict::Typical);
+        EXPECT_EQ(verdict_label(again[0]), "1.00x typical");
+    }
     // Accel K (Kalibr random walk) not resolved: no made-up ratio.
     NoiseParams a;
     a.quantity = SensorQuantity::SpecificForce;

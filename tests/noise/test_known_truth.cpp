@@ -94,7 +94,6 @@ NoiseParams analyse(const std::vector<double>& y, double tau0, SensorQuantity q,
                     imuwb::analysis::AllanResult& allan) {
     allan = product_oadev(y, tau0);
     EXPECT_EQ(allan.status, imuwb::Status::Ok) << allan.message;
-                         static_cast<long long>(p.m), p.dev, p.edf);
     return estimate_noise(allan, q);
 }
 

@@ -104,3 +104,36 @@ TEST(RealNoise, TheMatlabFilesBumpIsOneSinusoidOnBothLevelGyroAxes) {
         << x->noise->slope[noise::Term::RateRandomWalk].value;
     EXPECT_FALSE(x->noise->slope[noise::Term::Quantization].resolved);
 }
+
+TEST(RealNoise, TheMatlabFilesDisturbedStartIsFoundAndRangeAutoSkipsIt) {
+    IMUWB_REQUIRE_SHARED(mat, "matlab/stationary_imu_data.mat");
+    const auto loaded = io::open_session(mat);
+    ASSERT_TRUE(loaded.ok()) << loaded.message;
+    const auto st = pipeline::stationarity_of(loaded.session);
+    ASSERT_TRUE(st.checked);
+    EXPECT_FALSE(st.stationary);
+    // The unit is handled at the start and bumped at about 225 s (window stds 5 and 60 times
+    // the record's); the rest, to the end at 1144 s, is stationary.
+    ASSERT_GE(st.disturbed.size(), 2u) << st.text;
+    EXPECT_LT(st.disturbed.front().begin, 1.0) << st.text;
+    EXPECT_GT(st.proposed.begin, 225.0) << st.text;
+    EXPECT_LT(st.proposed.begin, 250.0) << st.text;
+    EXPECT_GT(st.proposed.end, 1140.0) << st.text;
+    pipeline::AnalyzeOptions o;
+    o.auto_range = true;
+    o.channels = {"gyro_x"};
+    const auto r = pipeline::analyze(loaded.session, o);
+    ASSERT_EQ(r.status, Status::Ok) << r.message;
+    EXPECT_NEAR(r.t_begin, st.proposed.begin, 0.05);
+    bool said = false;
+    for (const auto& n : r.notes)
+        said = said || n.find("range auto") != std::string::npos;
+    EXPECT_TRUE(said);
+    // The whole record analysed: a note says it is not stationary.
+    o.auto_range = false;
+    const auto whole = pipeline::analyze(loaded.session, o);
+    bool warned = false;
+    for (const auto& n : whole.notes)
+        warned = warned || n.find("not stationary") != std::string::npos;
+    EXPECT_TRUE(warned);
+}

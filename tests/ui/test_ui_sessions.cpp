@@ -9,6 +9,7 @@
 #include <string>
 
 #include <QComboBox>
+#include <QPushButton>
 #include <QTableWidget>
 
 #include <gtest/gtest.h>
@@ -210,9 +211,13 @@ TEST(SessionAnalysis, SelectedRangeIsWhatTheAllanAndTableUse) {
                 si * 60.0 * 180.0 / M_PI, 1e-9 * si * 3437.0);
     auto* table = w.parameters()->table("gyro");
     ASSERT_NE(table, nullptr);
-    EXPECT_TRUE(table->item(1, 2)->text().contains(QStringLiteral("within")) ||
-                table->item(1, 2)->text().contains(QStringLiteral("outside")) ||
-                table->item(1, 2)->text().contains(QStringLiteral("marginal")));
+    // The VN-100's noise density is a typical figure: the ratio, never within or outside spec.
+    const QString n_cell = table->item(1, 2)->text();
+    EXPECT_TRUE(n_cell.contains(QStringLiteral("x typical"))) << n_cell.toStdString();
+    EXPECT_FALSE(n_cell.contains(QStringLiteral("within")) ||
+                 n_cell.contains(QStringLiteral("outside")) ||
+                 n_cell.contains(QStringLiteral("marginal")))
+        << n_cell.toStdString();
 }
 
 TEST(SessionAnalysis, EstimatorChangeRerunsAndCancelStopsTheWorker) {
@@ -241,6 +246,30 @@ TEST(SessionAnalysis, EstimatorChangeRerunsAndCancelStopsTheWorker) {
     // The previous report is still shown: nothing half-computed replaced it.
     EXPECT_EQ(w.document()->report()->channels.front().allan.estimator,
               imuwb::analysis::Estimator::MDEV);
+}
+
+TEST(SessionAnalysis, StationaryPartButtonSkipsTheDisturbedStartOfTheMatlabFile) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(file, "matlab/stationary_imu_data.mat");
+    MainWindow w(nullptr, analysis_only());
+    w.show();
+    ASSERT_TRUE(open_and_analyse(w, file.string()));
+    auto* button = w.overview()->findChild<QPushButton*>(QStringLiteral("selectStationary"));
+    ASSERT_NE(button, nullptr);
+    ASSERT_TRUE(button->isEnabled()) << "the file's disturbed start was not found";
+    EXPECT_TRUE(button->toolTip().contains(QStringLiteral("not stationary at")))
+        << button->toolTip().toStdString();
+    const auto proposed = w.document()->report()->stationarity.proposed;
+    QTest::mouseClick(button, Qt::LeftButton);
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] {
+            const auto r = w.document()->report();
+            return !w.document()->busy() && r && std::abs(r->t_begin - proposed.begin) < 0.1;
+        },
+        60000))
+        << "the analysis did not move to the stationary part " << proposed.begin << ".."
+        << proposed.end << " s";
+    EXPECT_GT(w.document()->report()->t_begin, 225.0);
 }
 
 TEST(SessionAnalysis, BadFileGivesAClearMessageAndKeepsTheWindowUsable) {

@@ -55,12 +55,18 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
     auto* all = new QPushButton(tr("Whole record"));
     all->setObjectName(QStringLiteral("selectAll"));
     connect(all, &QPushButton::clicked, this, &OverviewView::selectAll);
+    stationary_ = new QPushButton(tr("&Stationary part"));
+    stationary_->setObjectName(QStringLiteral("selectStationary"));
+    stationary_->setEnabled(false);
+    stationary_->setToolTip(tr("The longest part of the record with no disturbed window"));
+    connect(stationary_, &QPushButton::clicked, this, &OverviewView::selectStationary);
     top->addWidget(new QLabel(tr("Analyse from")));
     top->addWidget(from_);
     top->addWidget(new QLabel(tr("to")));
     top->addWidget(to_);
     top->addWidget(visible);
     top->addWidget(all);
+    top->addWidget(stationary_);
 
     auto* plots = new QWidget;
     auto* plots_layout = new QVBoxLayout(plots);
@@ -119,6 +125,7 @@ void OverviewView::setSession(std::shared_ptr<const session::Session> s) {
         plot->setTraces({}, 0.0, 1.0);
     session_ = std::move(s);
     report_.reset();
+    stationary_->setEnabled(false);
     const double dur = session_ ? session_->duration_s() : 0.0;
     for (auto* spin : {from_, to_}) {
         QSignalBlocker block(spin);
@@ -215,8 +222,21 @@ void OverviewView::selectAll() {
     setSelection(0, to_->maximum());
 }
 
+void OverviewView::selectStationary() {
+    if (!report_ || !report_->stationarity.checked) return;
+    const auto& p = report_->stationarity.proposed;
+    setSelection(p.begin, p.end);
+}
+
 void OverviewView::setReport(std::shared_ptr<const pipeline::AnalysisReport> r) {
     report_ = std::move(r);
+    // Where the record is not stationary (the whole session's, whatever range is analysed).
+    const bool disturbed =
+        report_ && report_->stationarity.checked && !report_->stationarity.stationary;
+    stationary_->setEnabled(disturbed);
+    stationary_->setToolTip(report_ && !report_->stationarity.text.empty()
+                                ? QString::fromStdString(report_->stationarity.text)
+                                : tr("The longest part of the record with no disturbed window"));
     const QString keep = hist_channel_->currentText();
     {
         QSignalBlocker block(hist_channel_);

@@ -7,6 +7,7 @@
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QPushButton>
 #include <QTableWidget>
 #include <QWidget>
 
@@ -30,6 +31,8 @@ class OverviewView : public QWidget {
     void setSelection(double t0, double t1);  // emits selectionChanged
     void selectVisibleRange();
     void selectAll();
+    // The analysis range becomes the record's longest stationary part (from the report).
+    void selectStationary();
 
     TimeSeriesPlot* plot(Group g) const;
     HistogramPlot* histogram() const { return hist_; }
@@ -53,6 +56,7 @@ class OverviewView : public QWidget {
     std::map<Group, QComboBox*> units_;
     QDoubleSpinBox* from_ = nullptr;
     QDoubleSpinBox* to_ = nullptr;
+    QPushButton* stationary_ = nullptr;
     QComboBox* hist_channel_ = nullptr;
     HistogramPlot* hist_ = nullptr;
     QTableWidget* table_ = nullptr;

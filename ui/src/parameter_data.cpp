@@ -53,6 +53,10 @@ std::string verdict_text(noise::Verdict v) {
             return "marginal";
         case noise::Verdict::Outside:
             return "outside";
+        case noise::Verdict::Typical:
+            return "typical";
+        case noise::Verdict::NotReached:
+            return "not reached";
         case noise::Verdict::NotCompared:
             return "";
     }
@@ -176,6 +180,7 @@ ParameterTableData build_parameter_table(const pipeline::AnalysisReport& report,
                 }
                 if (const auto* cmp = comparison_for(*c, row.key)) {
                     cell.verdict = verdict_text(cmp->verdict);
+                    cell.verdict_label = noise::verdict_label(*cmp);
                     cell.ratio = cmp->ratio;
                     if (row.spec.empty()) {
                         const double v = cmp->spec_si * f;  // spec_si is in the row's SI unit

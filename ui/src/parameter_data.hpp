@@ -16,12 +16,13 @@ enum class MethodChoice { Best, Fit, Slope };  // Best: the fit when resolved, e
 
 struct ParameterCell {
     bool resolved = false;
-    double value = 0.0;        // in the row's unit
-    double uncertainty = 0.0;  // 1 sigma, row unit (0 when unknown)
-    std::string method;        // "fit", "slope", "curve minimum"
-    std::string reason;        // why unresolved
-    std::string verdict;       // "within", "marginal", "outside", "" (not compared)
-    double ratio = 0.0;        // measured / spec when compared
+    double value = 0.0;         // in the row's unit
+    double uncertainty = 0.0;   // 1 sigma, row unit (0 when unknown)
+    std::string method;         // "fit", "slope", "curve minimum"
+    std::string reason;         // why unresolved
+    std::string verdict;        // "within", "marginal", "outside", "typical", "not reached", ""
+    std::string verdict_label;  // noise::verdict_label: "within spec", "1.2x typical", ...
+    double ratio = 0.0;         // measured / spec when compared
 };
 
 struct ParameterRow {

@@ -122,9 +122,12 @@ void ParameterView::rebuild() {
                         text += QStringLiteral(" ± ") + q(noise::format_number(c.uncertainty, 2));
                     text += QStringLiteral(" (%1)").arg(q(c.method));
                 }
-                if (c.verdict == "within") text += QStringLiteral("  ✓ within spec");
-                if (c.verdict == "marginal") text += QStringLiteral("  ~ marginal");
-                if (c.verdict == "outside") text += QStringLiteral("  ✗ outside spec");
+                // Only a "max" limit gets within / outside; a typical figure the ratio.
+                const QString mark = c.verdict == "within"    ? QStringLiteral("  ✓ ")
+                                     : c.verdict == "outside" ? QStringLiteral("  ✗ ")
+                                     : c.verdict.empty()      ? QString()
+                                                              : QStringLiteral("  ~ ");
+                if (!c.verdict_label.empty()) text += mark + q(c.verdict_label);
                 auto* item = new QTableWidgetItem(text);
                 item->setData(Qt::UserRole, c.resolved ? QVariant(c.value) : QVariant());
                 item->setToolTip(c.resolved ? q(c.method) : q(c.reason));

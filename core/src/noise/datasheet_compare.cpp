@@ -1,5 +1,6 @@
 // Measured noise parameters against a datasheet (datasheet.hpp).
 #include <cmath>
+#include <cstdio>
 
 #include "imuwb/noise/datasheet.hpp"
 #include "imuwb/noise/units.hpp"
@@ -42,10 +43,36 @@ const char* to_string(Verdict v) noexcept {
             return "marginal";
         case Verdict::Outside:
             return "outside";
+        case Verdict::Typical:
+            return "typical";
+        case Verdict::NotReached:
+            return "not reached";
         case Verdict::NotCompared:
             return "not compared";
     }
     return "?";
+}
+
+std::string verdict_label(const SpecComparison& c) {
+    switch (c.verdict) {
+        case Verdict::Within:
+            return "within spec";
+        case Verdict::Marginal:
+            return "marginal";
+        case Verdict::Outside:
+            return "outside spec";
+        case Verdict::Typical: {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, c.ratio >= 0.01 && c.ratio < 100 ? "%.2f" : "%.3g",
+                          c.ratio);
+            return std::string(buf) + "x typical";
+        }
+        case Verdict::NotReached:
+            return "not reached";
+        case Verdict::NotCompared:
+            return "";
+    }
+    return "";
 }
 
 std::vector<SpecComparison> compare(const NoiseParams& m, const SensorSpec& sensor) {
@@ -75,10 +102,18 @@ std::vector<SpecComparison> compare(const NoiseParams& m, const SensorSpec& sens
             c.measured_sigma_si = m.sigma_min_hi > m.sigma_min && m.sigma_min_lo > 0
                                       ? 0.5 * (m.sigma_min_hi - m.sigma_min_lo)
                                       : 0.0;
-            if (!m.minimum_is_interior)
-                c.reason =
-                    "the curve has no interior minimum: sigma_min is an end point, so the "
-                    "floor may be lower than measured";
+            if (!m.minimum_is_interior) {
+                // The floor lies beyond the last point, at least an octave on; a point at tau
+                // needs a record of about 4 tau: more than 8 times the last tau.
+                const double record = static_cast<double>(m.samples) * m.tau0;
+                c.reason = "not reached: the curve still falls at its last point (tau " +
+                           fmt(m.tau_at_min) +
+                           " s), so sigma_min only bounds the floor from "
+                           "above; the record" +
+                           (record > 0 ? " (" + fmt(record) + " s)" : std::string()) +
+                           " is too short to see bias instability (needs > " +
+                           fmt(8.0 * m.tau_at_min) + " s)";
+            }
         } else {
             for (const MethodResult* r : {&m.fit, &m.slope}) {
                 const auto& e = (*r)[term];
@@ -111,15 +146,21 @@ std::vector<SpecComparison> compare(const NoiseParams& m, const SensorSpec& sens
         c.ratio = c.spec_si > 0 ? c.measured_si / c.spec_si : detail::kNaN;
         const double hi = c.measured_si + 2.0 * c.measured_sigma_si;
         const double lo = c.measured_si - 2.0 * c.measured_sigma_si;
-        c.verdict = hi <= c.spec_si  ? Verdict::Within
-                    : lo > c.spec_si ? Verdict::Outside
-                                     : Verdict::Marginal;
+        const bool not_reached = spec.parameter == SpecParameter::BiasInstability &&
+                                 spec.sigma_min_convention && !m.minimum_is_interior;
+        c.verdict = not_reached                        ? Verdict::NotReached
+                    : spec.limit == SpecLimit::Typical ? Verdict::Typical
+                    : hi <= c.spec_si                  ? Verdict::Within
+                    : lo > c.spec_si                   ? Verdict::Outside
+                                                       : Verdict::Marginal;
         c.text =
             label + ": measured " + c.measured_name + " = " + fmt(c.measured_in_spec_unit, 4) +
             " +- " + fmt(c.measured_sigma_in_spec_unit, 2) + " " + spec.unit + " (" +
-            fmt(c.measured_si, 4) + " " + c.si_unit + ") vs spec " + spec_txt + ": ratio " +
-            fmt(c.ratio, 3) + ", " + to_string(c.verdict) +
-            (spec.limit == SpecLimit::Typical ? " (a typical figure, not a guaranteed limit)" : "");
+            fmt(c.measured_si, 4) + " " + c.si_unit + ") vs spec " + spec_txt + ": " +
+            (c.verdict == Verdict::Typical ? verdict_label(c)
+                                           : "ratio " + fmt(c.ratio, 3) + ", " + verdict_label(c));
+        if (c.verdict == Verdict::Typical)
+            c.text += " (a typical figure, not a guaranteed limit: no verdict)";
         if (!c.reason.empty()) c.text += "; " + c.reason;
         out.push_back(std::move(c));
     }

@@ -1,4 +1,5 @@
 #include "imuwb/pipeline/analyze.hpp"
+#include "imuwb/pipeline/quantity.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -12,9 +13,12 @@
 namespace imuwb::pipeline {
 namespace {
 
-bool is_sensor_channel(const std::string& name) {
+bool is_sensor_channel(const session::Channel& c) {
+    const std::string& name = c.name;
     return name.rfind("gyro_", 0) == 0 || name.rfind("accel_", 0) == 0 ||
-           name.rfind("mag_", 0) == 0;
+           name.rfind("mag_", 0) == 0 || c.quantity == session::Quantity::AngularRate ||
+           c.quantity == session::Quantity::SpecificForce ||
+           c.quantity == session::Quantity::MagneticField;
 }
 
 // Progress shared by the channel workers: the fraction is the mean over channels; the user's
@@ -81,6 +85,16 @@ void analyse_channel(const session::Channel& ch, std::size_t first, std::size_t 
 
 }  // namespace
 
+analysis::Stationarity stationarity_of(const session::Session& s) {
+    std::vector<std::span<const double>> chans;
+    for (const auto& c : s.channels)
+        if ((c.quantity == session::Quantity::AngularRate ||
+             c.quantity == session::Quantity::SpecificForce) &&
+            c.values.size() == s.time_s.size())
+            chans.emplace_back(c.values);
+    return analysis::find_stationary_range(s.time_s, chans);
+}
+
 std::optional<noise::SensorQuantity> sensor_quantity(session::Quantity q) noexcept {
     switch (q) {
         case session::Quantity::AngularRate:
@@ -112,11 +126,17 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
     // The selected range.
     const auto& t = s.time_s;
     std::size_t lo = 0, hi = s.size();
-    if (opt.t_begin)
-        lo = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), *opt.t_begin) -
-                                      t.begin());
-    if (opt.t_end)
-        hi = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), *opt.t_end) - t.begin());
+    r.stationarity = stationarity_of(s);
+    std::optional<double> t_begin = opt.t_begin, t_end = opt.t_end;
+    if (opt.auto_range) {
+        t_begin = r.stationarity.proposed.begin;
+        t_end = r.stationarity.proposed.end;
+        r.notes.push_back("range auto: " + r.stationarity.text);
+    }
+    if (t_begin)
+        lo = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), *t_begin) - t.begin());
+    if (t_end)
+        hi = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), *t_end) - t.begin());
     if (hi <= lo || hi - lo < 2) return fail("the selected time range holds fewer than 2 samples");
     r.first_sample = lo;
     r.samples = hi - lo;
@@ -127,17 +147,19 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
     std::vector<const session::Channel*> chans;
     if (opt.channels.empty()) {
         for (const auto& c : s.channels)
-            if (is_sensor_channel(c.name)) chans.push_back(&c);
+            if (is_sensor_channel(c)) chans.push_back(&c);
         if (chans.empty())
-            return fail("the session has no gyro_*, accel_* or mag_* channel; name one");
+            return fail("the session has no gyro, accelerometer or magnetometer channel (it has: " +
+                        channel_list(s) +
+                        "); name the channels and say what they measure (imuwb: --channels C "
+                        "--quantity gyro|accel|mag [--unit U]; the workstation: the open "
+                        "dialog)");
     } else {
         for (const auto& name : opt.channels) {
             const auto* c = s.find(name);
             if (!c) {
-                std::string have;
-                for (const auto& x : s.channels)
-                    have += (have.empty() ? "" : ", ") + x.name;
-                return fail("no channel '" + name + "' in the session (it has: " + have + ")");
+                return fail("no channel '" + name + "' in the session (it has: " + channel_list(s) +
+                            ")");
             }
             chans.push_back(c);
         }
@@ -172,6 +194,12 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
     const auto mx = span_of("mag_x"), my = span_of("mag_y"), mz = span_of("mag_z");
     if (!ax.empty() || !mx.empty())
         r.stationary = analysis::stationary_summary(ax, ay, az, mx, my, mz);
+    for (const auto& d : r.stationarity.disturbed)
+        if (d.end >= r.t_begin && d.begin <= r.t_end) {
+            r.notes.push_back("the analysed range is not stationary: " + r.stationarity.text +
+                              " (imuwb: --range auto; the workstation: Stationary part)");
+            break;
+        }
 
     // Per channel, spread over the workers.
     r.channels.resize(chans.size());

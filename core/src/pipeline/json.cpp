@@ -236,6 +236,19 @@ json to_json(const AnalysisReport& r, bool with_histograms) {
               {"notes", r.notes}};
     if (!r.message.empty()) j["message"] = r.message;
     if (r.stationary) j["stationary"] = to_json(*r.stationary);
+    if (r.stationarity.checked) {
+        json d = json::array();
+        for (const auto& s : r.stationarity.disturbed)
+            d.push_back({number(s.begin), number(s.end)});
+        j["stationarity"] = {
+            {"stationary", r.stationarity.stationary},
+            {"window_s", number(r.stationarity.window_s)},
+            {"disturbed", std::move(d)},
+            {"proposed_range",
+             {number(r.stationarity.proposed.begin), number(r.stationarity.proposed.end)}},
+            {"proposed_fraction", number(r.stationarity.proposed_fraction)},
+            {"text", r.stationarity.text}};
+    }
     if (!r.datasheet_model.empty()) j["datasheet"] = r.datasheet_model;
     json chans = json::array();
     for (const auto& c : r.channels) {

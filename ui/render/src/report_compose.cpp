@@ -43,6 +43,7 @@ void metadata_section(Document& d, const session::Session& s, const pipeline::An
     row("duration of the file (s)", n(s.duration_s()));
     row("nominal rate (Hz)", n(s.rate_hz));
     row("range analysed (s)", n(r.t_begin) + " .. " + n(r.t_end));
+    if (r.stationarity.checked) row("stationarity", q(r.stationarity.text));
     row("samples analysed", count(r.samples));
     row("rate used (Hz)", n(r.rate_hz));
     // The channels, a few per row so that no row runs off the page.
@@ -212,7 +213,7 @@ void datasheet_section(Document& d, const pipeline::AnalysisReport& r) {
                  n(cmp.measured_in_spec_unit, 4) + " +- " + n(cmp.measured_sigma_in_spec_unit, 2),
                  n(cmp.spec.value, 4), q(cmp.spec.unit),
                  cmp.spec.limit == noise::SpecLimit::Max ? "max" : "typical", n(cmp.ratio, 4),
-                 noise::to_string(cmp.verdict)});
+                 q(noise::verdict_label(cmp))});
             texts << q(c.name + ": " + cmp.text);
         }
     d.table(std::move(t), "Datasheet " + q(r.datasheet_model) +

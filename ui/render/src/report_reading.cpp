@@ -22,6 +22,7 @@ struct Compared {
     std::string worst_channel;
     int within = 0, marginal = 0, outside = 0;  // axes, by their worst verdict
     bool typical = false;
+    bool not_reached = false;
     std::map<std::string, int> axis_worst;  // channel -> 0 within, 1 marginal, 2 outside
 
     void count() {
@@ -33,6 +34,11 @@ struct Compared {
 
 QString compared_text(const QString& what, const Compared& c) {
     const int total = c.within + c.marginal + c.outside;
+    if (c.not_reached) return what + " is not reached: the record is too short to see its floor";
+    if (total == 0)  // typical figures only: a ratio, no verdict
+        return what + " is at most " + format_number(c.worst_ratio, 3) +
+               "x the datasheet's typical figure (on " + q(c.worst_channel) +
+               "; a typical figure is no limit)";
     if (c.outside == 0 && c.marginal == 0)
         return what + " is within spec" + (total > 1 ? " on every axis" : "") + " (at most " +
                format_number(c.worst_ratio, 3) + "x the datasheet figure)";
@@ -139,6 +145,10 @@ QStringList plain_language_reading(const pipeline::AnalysisReport& r) {
                     x.worst_channel = c->name;
                 }
                 x.typical = x.typical || sc.spec.limit == noise::SpecLimit::Typical;
+                if (sc.verdict == noise::Verdict::NotReached) x.not_reached = true;
+                if (sc.verdict == noise::Verdict::Typical ||
+                    sc.verdict == noise::Verdict::NotReached)
+                    continue;  // no within / outside for these
                 const int v = sc.verdict == noise::Verdict::Outside    ? 2
                               : sc.verdict == noise::Verdict::Marginal ? 1
                                                                        : 0;

@@ -90,8 +90,11 @@ DatasheetLibrary load_datasheets(const std::vector<std::filesystem::path>& dirs)
 std::vector<std::filesystem::path> default_datasheet_dirs(
     const std::filesystem::path& exe_dir = {});
 
-enum class Verdict { Within, Marginal, Outside, NotCompared };
-const char* to_string(Verdict v) noexcept;
+// Within / Marginal / Outside: only against a "max" limit. Typical: a typical figure is no
+// limit, so it gets the ratio only ("1.2x typical"). NotReached: the bias-instability floor is
+// not in the record (the curve's minimum is its last point).
+enum class Verdict { Within, Marginal, Outside, Typical, NotReached, NotCompared };
+const char* to_string(Verdict v) noexcept;  // "within", ..., "typical", "not reached", ...
 
 struct SpecComparison {
     SpecEntry spec;
@@ -109,8 +112,13 @@ struct SpecComparison {
 
 // For every comparable spec of the sensor: the measured value (the fit when resolved, else the
 // slope method), ratio and verdict. Max limits: Within when measured + 2 sigma <= spec, Outside
-// when measured - 2 sigma > spec, else Marginal. Typical figures get the same test against the
-// typical value, and the text says that it is not a guaranteed limit.
+// when measured - 2 sigma > spec, else Marginal. Typical figures: Verdict::Typical, the ratio
+// only. A bias instability read as the Allan minimum when the minimum is the curve's last point:
+// NotReached, with the record length it would need.
 std::vector<SpecComparison> compare(const NoiseParams& measured, const SensorSpec& sensor);
+
+// The short label of a comparison for tables (GUI, report): "within spec", "marginal",
+// "outside spec", "1.2x typical", "not reached", or "" when not compared.
+std::string verdict_label(const SpecComparison& c);
 
 }  // namespace imuwb::noise

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "imuwb/analysis/allan.hpp"
+#include "imuwb/analysis/stationarity.hpp"
 #include "imuwb/analysis/statistics.hpp"
 #include "imuwb/common/progress.hpp"
 #include "imuwb/noise/datasheet.hpp"
@@ -22,6 +23,8 @@ struct AnalyzeOptions {
     std::vector<std::string> channels;
     // Time range (seconds on the session's time base) the analysis uses; unset: all of it.
     std::optional<double> t_begin, t_end;
+    // Instead: the longest stationary part of the session (stationarity_of; `--range auto`).
+    bool auto_range = false;
 
     bool statistics = true;
     bool histogram = true;
@@ -70,6 +73,9 @@ struct AnalysisReport {
     double tau0 = 0.0;
 
     std::optional<analysis::StationarySummary> stationary;  // when accel and/or mag are present
+    // Where the whole session is not stationary (gyro and accelerometer channels; stationarity_of)
+    // and the longest part that is. A note says so when the analysed range holds a disturbance.
+    analysis::Stationarity stationarity;
     std::vector<ChannelAnalysis> channels;
     std::string datasheet_model;     // empty when none was compared
     std::vector<std::string> notes;  // e.g. "datasheet 'xyz' not found; searched ..."
@@ -80,6 +86,11 @@ struct AnalysisReport {
         return nullptr;
     }
 };
+
+// Disturbed windows of the whole session, from its gyro and accelerometer channels (else every
+// rate channel of a known quantity): `imuwb analyze --range auto`, the workstation's
+// "Stationary part" button and the report use it.
+analysis::Stationarity stationarity_of(const session::Session& session);
 
 // The noise quantity of a session channel, if it has one (gyro rad/s, accel m/s^2, mag T).
 std::optional<noise::SensorQuantity> sensor_quantity(session::Quantity q) noexcept;
