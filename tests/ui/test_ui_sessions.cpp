@@ -188,8 +188,22 @@ TEST(SessionAnalysis, SelectedRangeIsWhatTheAllanAndTableUse) {
     auto* plot = w.allan()->plot();
     EXPECT_EQ(plot->curveCount(), 3);  // gyro x, y, z overlaid
     EXPECT_GT(plot->errorBarCount(), 30);
-    EXPECT_GE(plot->asymptoteCount(), 3);  // at least N and B of every axis ... resolved somewhere
+    EXPECT_GE(plot->asymptoteCount(), 3);  // at least N of every axis
     EXPECT_TRUE(plot->pointText(0, 0).contains(QStringLiteral("tau")));
+    EXPECT_TRUE(plot->pointText(0, 0).contains(QStringLiteral("noise type")));
+    // Each asymptote is drawn solid only over the span it was read from.
+    for (const auto& s : plot->asymptoteSpans()) {
+        const auto* c = r->find(s.channel);
+        ASSERT_NE(c, nullptr);
+        const auto& fit = c->noise->fit[s.term];
+        const auto& e = fit.resolved ? fit : c->noise->slope[s.term];
+        EXPECT_GE(s.tau_lo, e.tau_lo * (1 - 1e-12)) << s.channel;
+        EXPECT_LE(s.tau_hi, e.tau_hi * (1 + 1e-12)) << s.channel;
+    }
+    // The 24 s disturbance of gyro_x and gyro_y is drawn as its own bump.
+    EXPECT_GE(plot->periodicCount(), 2);
+    // The finished run says so.
+    EXPECT_EQ(w.allan()->progressText(), QStringLiteral("done"));
     const auto cli = cli_analyze({file.string(), "--datasheet", "VN-100", "--range", "230:1140"});
     EXPECT_EQ(cli["channels"][0]["stats"]["count"].get<std::size_t>(), r->samples);
     expect_table_matches_cli(w, cli);

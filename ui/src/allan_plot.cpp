@@ -23,6 +23,31 @@ QString num(double v, int d = 4) {
     return QString::fromStdString(noise::format_number(v, d));
 }
 
+// The power-law noise of an Allan point (SP 1065: S_y(f) ~ f^alpha).
+QString noise_type(int alpha, bool known) {
+    QString s;
+    switch (alpha) {
+        case 2:
+            s = QStringLiteral("white PM (alpha 2, quantization)");
+            break;
+        case 1:
+            s = QStringLiteral("flicker PM (alpha 1)");
+            break;
+        case 0:
+            s = QStringLiteral("white FM (alpha 0, angle/velocity random walk)");
+            break;
+        case -1:
+            s = QStringLiteral("flicker FM (alpha -1, bias instability)");
+            break;
+        case -2:
+            s = QStringLiteral("random-walk FM (alpha -2, rate random walk)");
+            break;
+        default:
+            s = QStringLiteral("alpha %1").arg(alpha);
+    }
+    return known ? s : s + QStringLiteral(" (assumed: too few points to identify)");
+}
+
 // The fitted value of a term: the weighted fit when resolved, else the slope read-off.
 const noise::TermEstimate* best(const noise::NoiseParams& n, noise::Term t) {
     if (n.fit[t].resolved) return &n.fit[t];
@@ -77,10 +102,12 @@ QString AllanPlot::pointText(int c, int i) const {
     const auto& pts = curves_[static_cast<std::size_t>(c)].channel->allan.points;
     if (i < 0 || static_cast<std::size_t>(i) >= pts.size()) return {};
     const auto& p = pts[static_cast<std::size_t>(i)];
-    return tr("%1\ntau %2 s (m = %3)\ndeviation %4 %5\ninterval [%6, %7] %5\nn = %8, edf %9")
+    return tr("%1\ntau %2 s (m = %3)\ndeviation %4 %5\ninterval [%6, %7] %5\nn = %8, edf %9\n"
+              "noise type: %10")
         .arg(QString::fromStdString(curves_[static_cast<std::size_t>(c)].channel->name),
              num(p.tau, 6), QString::number(p.m), num(p.dev * scale_, 5), unit_, num(p.lo * scale_),
-             num(p.hi * scale_), QString::number(p.n), num(p.edf, 3));
+             num(p.hi * scale_), QString::number(p.n), num(p.edf, 3))
+        .arg(noise_type(p.alpha, p.alpha_known));
 }
 
 void AllanPlot::setChannels(std::shared_ptr<const pipeline::AnalysisReport> report,
@@ -90,7 +117,9 @@ void AllanPlot::setChannels(std::shared_ptr<const pipeline::AnalysisReport> repo
     chart()->removeAllSeries();
     curves_.clear();
     labels_.clear();
+    spans_.clear();
     asymptotes_ = 0;
+    periodic_ = 0;
     unit_ = unit;
     scale_ = std::abs(scale);
     chart()->setTitle(title);
@@ -184,24 +213,39 @@ void AllanPlot::addAsymptotes(const Curve& c, double tau_lo, double tau_hi) {
     for (const Def& d : defs) {
         const auto* e = best(n, d.term);
         if (!e || !(e->value > 0)) continue;
-        QList<QPointF> pts;
-        const int steps = 24;
-        for (int i = 0; i <= steps; ++i) {
-            const double t = tau_lo * std::pow(tau_hi / tau_lo, i / static_cast<double>(steps));
-            pts.append(QPointF(t, d.sigma(e->value, t) * scale_));
-        }
-        auto* line = new QLineSeries;
-        line->setName(QStringLiteral("%1 %2 = %3 %4")
-                          .arg(QString::fromLatin1(noise::symbol(d.term)), axis, num(e->value, 3),
-                               QString::fromStdString(e->unit)));
-        QPen pen(c.colour.lighter(130), 1.2, Qt::DashLine);
-        line->setPen(pen);
-        line->replace(pts);
-        chart()->addSeries(line);
-        line->attachAxis(x_);
-        line->attachAxis(y_);
-        for (auto* m : chart()->legend()->markers(line))
-            m->setVisible(false);
+        // Drawn over the tau span it was read from; faded outside it (a term's line continues,
+        // but it was not measured there).
+        const bool spanned =
+            std::isfinite(e->tau_lo) && std::isfinite(e->tau_hi) && e->tau_hi > e->tau_lo;
+        const double in_lo = spanned ? std::max(tau_lo, e->tau_lo) : tau_lo;
+        const double in_hi = spanned ? std::min(tau_hi, e->tau_hi) : tau_hi;
+        auto segment = [&](double a, double b, bool inside) {
+            if (!(b > a)) return;
+            QList<QPointF> pts;
+            const int steps = 24;
+            for (int i = 0; i <= steps; ++i) {
+                const double t = a * std::pow(b / a, i / static_cast<double>(steps));
+                pts.append(QPointF(t, d.sigma(e->value, t) * scale_));
+            }
+            auto* line = new QLineSeries;
+            line->setName(QStringLiteral("%1 %2 = %3 %4%5")
+                              .arg(QString::fromLatin1(noise::symbol(d.term)), axis,
+                                   num(e->value, 3), QString::fromStdString(e->unit),
+                                   inside ? QString() : tr(" (outside its span)")));
+            QColor col = c.colour;
+            if (!inside) col.setAlpha(70);
+            line->setPen(QPen(col, inside ? 2.0 : 1.0, inside ? Qt::DashLine : Qt::DotLine));
+            line->replace(pts);
+            chart()->addSeries(line);
+            line->attachAxis(x_);
+            line->attachAxis(y_);
+            for (auto* m : chart()->legend()->markers(line))
+                m->setVisible(false);
+            if (inside) spans_.push_back({d.term, c.channel->name, a, b});
+        };
+        segment(tau_lo, in_lo, false);
+        segment(in_lo, in_hi, true);
+        segment(in_hi, tau_hi, false);
         ++asymptotes_;
         const double rt = d.term == Term::BiasInstability ? n.tau_at_min : d.read_tau;
         const double rs =
@@ -211,6 +255,32 @@ void AllanPlot::addAsymptotes(const Curve& c, double tau_lo, double tau_hi) {
             {QPointF(rt > 0 ? rt : tau_lo, rs),
              QStringLiteral("%1 %2").arg(QString::fromLatin1(noise::symbol(d.term)), axis),
              c.colour.darker(150)});
+    }
+    // A sinusoidal disturbance the fit found: its own bump, up to its first null at tau = 1/f
+    // (beyond it a pure sinusoid's curve has nulls a real, slightly wandering one does not).
+    if (const auto& per = n.fit.periodic; per.found) {
+        QList<QPointF> pts;
+        const int steps = 96;
+        const double t_end = std::min(tau_hi, 0.98 / per.frequency_hz);
+        for (int i = 0; i <= steps && t_end > tau_lo; ++i) {
+            const double t = tau_lo * std::pow(t_end / tau_lo, i / static_cast<double>(steps));
+            const double s = per.amplitude * noise::periodic_dev(per.frequency_hz, t) * scale_;
+            if (s > 0) pts.append(QPointF(t, s));
+        }
+        auto* line = new QLineSeries;
+        line->setName(tr("%1 sinusoid %2 Hz").arg(axis, num(per.frequency_hz, 3)));
+        line->setPen(QPen(c.colour.darker(120), 1.4, Qt::DashDotLine));
+        line->replace(pts);
+        chart()->addSeries(line);
+        line->attachAxis(x_);
+        line->attachAxis(y_);
+        for (auto* m : chart()->legend()->markers(line))
+            m->setVisible(false);
+        ++periodic_;
+        const double top = per.amplitude * noise::periodic_dev(per.frequency_hz, per.tau_peak);
+        labels_.push_back({QPointF(per.tau_peak, top * scale_),
+                           tr("sin %1 Hz %2").arg(num(per.frequency_hz, 2), axis),
+                           c.colour.darker(150)});
     }
     readoff->replace(marks);
     chart()->addSeries(readoff);

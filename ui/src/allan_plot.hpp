@@ -1,8 +1,9 @@
 #pragma once
 // The Allan deviation on log-log axes (QLogValueAxis): one curve per axis with points, error bars
 // from the confidence intervals, the fitted noise asymptotes (Q, N, B, K, R where resolved)
-// dashed and labelled, and the read-off points marked. Hovering a point shows tau, deviation,
-// interval and n.
+// dashed over the tau span each was read from and faded outside it, a sinusoidal disturbance's
+// bump when the fit found one, and the read-off points marked. Hovering a point shows tau,
+// deviation, interval, n, edf and the identified noise type.
 #include <memory>
 #include <vector>
 
@@ -27,6 +28,14 @@ class AllanPlot : public PlotView {
                      double scale, const QString& title);
     int curveCount() const { return static_cast<int>(curves_.size()); }
     int asymptoteCount() const { return asymptotes_; }
+    int periodicCount() const { return periodic_; }
+    // The tau span each asymptote is drawn solid over (its read-off span, within the curve).
+    struct Span {
+        noise::Term term;
+        std::string channel;
+        double tau_lo = 0.0, tau_hi = 0.0;
+    };
+    const std::vector<Span>& asymptoteSpans() const { return spans_; }
     int errorBarCount() const;
     // The hover text of point `i` of curve `c` (what the tooltip shows).
     QString pointText(int c, int i) const;
@@ -55,6 +64,8 @@ class AllanPlot : public PlotView {
     QString unit_;
     double scale_ = 1.0;
     int asymptotes_ = 0;
+    int periodic_ = 0;
+    std::vector<Span> spans_;
 };
 
 }  // namespace imuwb::ui

@@ -115,7 +115,19 @@ void AllanView::setReport(std::shared_ptr<const pipeline::AnalysisReport> r) {
 void AllanView::setBusy(bool busy) {
     run_->setEnabled(!busy);
     cancel_->setEnabled(busy);
-    if (!busy) progress_->setValue(0);
+    if (busy) {  // a finished run keeps saying how it ended (setOutcome) until the next
+        progress_->setFormat(QStringLiteral("%p %"));
+        progress_->setValue(0);
+    }
+}
+
+void AllanView::setOutcome(const QString& text, bool completed) {
+    if (completed) progress_->setValue(progress_->maximum());
+    progress_->setFormat(text);
+}
+
+QString AllanView::progressText() const {
+    return progress_->text();
 }
 
 void AllanView::setProgress(double fraction) {

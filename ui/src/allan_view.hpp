@@ -26,6 +26,9 @@ class AllanView : public QWidget {
     void applyTo(analysis::AllanOptions& o) const;
     void setReport(std::shared_ptr<const pipeline::AnalysisReport> r);
     void setBusy(bool busy);
+    // How the last run ended, shown in the progress bar: "done" (full), "cancelled", "failed".
+    void setOutcome(const QString& text, bool completed);
+    QString progressText() const;
     void setProgress(double fraction);
     void setMessage(const QString& text);
     AllanPlot* plot() const { return plot_; }

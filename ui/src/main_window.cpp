@@ -76,7 +76,11 @@ MainWindow::MainWindow(QWidget* parent, WindowOptions options)
     connect(doc_, &SessionDocument::analysisFailed, this, [this](const QString& m) {
         status_->setText(m);
         allan_->setMessage(m);
+        allan_->setOutcome(m.contains(QLatin1String("cancel")) ? tr("cancelled") : tr("failed"),
+                           false);
     });
+    connect(doc_, &SessionDocument::analysisFinished, this,
+            [this] { allan_->setOutcome(tr("done"), true); });
     connect(doc_, &SessionDocument::progressChanged, this, [this](double f) {
         progress_->setValue(static_cast<int>(f * 1000));
         allan_->setProgress(f);
@@ -239,6 +243,14 @@ void MainWindow::onAnalysisFinished() {
         msg += tr("; compared with %1").arg(QString::fromStdString(r->datasheet_model));
     for (const auto& n : r->notes)
         msg += QStringLiteral("; ") + QString::fromStdString(n);
+    // Why there are no noise terms (an estimator that cannot give them, MDEV say), once.
+    QStringList why;
+    for (const auto& c : r->channels)
+        if (c.noise && c.noise->status != Status::Ok) {
+            const QString m = QString::fromStdString(c.noise->message);
+            if (!why.contains(m)) why << m;
+        }
+    if (!why.isEmpty()) msg += tr("; no noise terms: %1").arg(why.join(QStringLiteral("; ")));
     allan_->setMessage(msg);
     status_->setText(msg);
 }

@@ -145,10 +145,20 @@ void ParameterView::rebuild() {
         tables_layout_->addWidget(t);
         by_sensor_[sec.sensor] = t;
     }
-    if (!report_->notes.empty()) {
-        QStringList notes;
-        for (const auto& n : report_->notes)
-            notes << q(n);
+    QStringList notes;
+    // Why a channel has no noise terms at all (MDEV chosen, too short), once each.
+    for (const auto& c : report_->channels)
+        if (c.noise && c.noise->status != Status::Ok) {
+            const QString m = tr("No noise terms: %1").arg(q(c.noise->message));
+            if (!notes.contains(m)) notes << m;
+        }
+    for (const auto& c : report_->channels)
+        if (c.noise && c.noise->fit.periodic.found)
+            notes << q(c.name + ": " + noise::describe(c.noise->fit.periodic));
+    if (report_->tau0 > 0) notes << q(noise::lower_asymptote_rule(report_->tau0));
+    for (const auto& n : report_->notes)
+        notes << q(n);
+    if (!notes.isEmpty()) {
         auto* l = new QLabel(notes.join(QLatin1Char('\n')));
         l->setWordWrap(true);
         tables_layout_->addWidget(l);

@@ -248,9 +248,10 @@ NoiseParams estimate_noise(const analysis::AllanResult& allan, SensorQuantity qu
         allan.estimator != analysis::Estimator::TOTDEV) {
         r.status = Status::Error;
         r.message = std::string(
-                        "noise parameters need an Allan deviation (oadev, adev or totdev), "
-                        "got ") +
-                    analysis::to_string(allan.estimator);
+                        "the IEEE 952 noise terms are defined on the Allan variance: they need "
+                        "oadev, adev or totdev, and ") +
+                    analysis::to_string(allan.estimator) +
+                    " weights the terms differently (choose oadev to read them)";
         return r;
     }
     std::size_t imin = 0;
