@@ -28,6 +28,9 @@ int cmd_report(const std::vector<std::string>& args, Io& io);
 extern const char* const kExportUsage;
 int cmd_export(const std::vector<std::string>& args, Io& io);
 
+extern const char* const kCalibrateUsage;
+int cmd_calibrate(const std::vector<std::string>& args, Io& io);
+
 extern const char* const kSimulateUsage;
 int cmd_simulate(const std::vector<std::string>& args, Io& io);
 

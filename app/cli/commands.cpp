@@ -25,6 +25,8 @@ const std::vector<Command>& commands() {
          kReportUsage, cmd_report},
         {"export", "calibration outputs: Kalibr, OpenVINS, VINS-Fusion YAML, plain JSON",
          kExportUsage, cmd_export},
+        {"calibrate", "magnetometer hard and soft iron (register 23) from a recording that turns",
+         kCalibrateUsage, cmd_calibrate},
         {"simulate", "a virtual VN-100 on a pseudo-terminal, or offline into a session file",
          kSimulateUsage, cmd_simulate},
     };

@@ -10,3 +10,8 @@ imuwb_add_test(NAME test_calib_cli
   LIBS imuwb_cli
   LABEL calib
   TIMEOUT 300)
+# Magnetometer hard and soft iron: a published known answer, synthetic and shared drives.
+imuwb_add_test(NAME test_calib_magnetometer
+  SOURCES test_magnetometer.cpp
+  LIBS imuwb_calib imuwb_io
+  LABEL calib)

@@ -89,3 +89,37 @@ TEST(CalibCli, JsonAndOtherFormats) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("--inflate"), std::string::npos);
 }
+
+// `imuwb calibrate mag` on the shared circle drive: the text, the JSON file with the register 23
+// command, and clear errors.
+TEST(CalibrateCli, MagPlanarOnTheCircleDriveWritesJsonWithTheRegisterCommand) {
+    IMUWB_REQUIRE_SHARED(circle, "raw-logs/calibration_circle.txt");
+    const auto dir = imuwb::test::scratch_dir("calibrate_cli");
+    const auto out = dir / "cal.json";
+    auto r = imuwb::test::imuwb_run(
+        {"calibrate", "mag", circle.string(), "--planar", "--out", out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("hard iron B (G): -0.1161, 0.0547, 0"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("z is left alone"), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(imuwb::test::read_file(out));
+    EXPECT_EQ(j["planar"], true);
+    EXPECT_EQ(j["convention"], "M' = C (M - B), Gauss (VN-100 register 23)");
+    const std::string cmd = j["register23"];
+    EXPECT_EQ(cmd.rfind("$VNWRG,23,", 0), 0u) << cmd;
+    EXPECT_LT(j["quality"]["corrected_magnitude_std_gauss"].get<double>(),
+              j["quality"]["raw_magnitude_std_gauss"].get<double>());
+    // The local field in microtesla scales the result (1 G = 100 uT).
+    r = imuwb::test::imuwb_run(
+        {"calibrate", "mag", circle.string(), "--planar", "--field-ut", "20", "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NEAR(
+        nlohmann::json::parse(r.out)["quality"]["corrected_magnitude_mean_gauss"].get<double>(),
+        0.2, 0.01);
+    // Errors name what is wrong.
+    r = imuwb::test::imuwb_run({"calibrate", "gyro", circle.string()});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("mag FILE"), std::string::npos) << r.err;
+    r = imuwb::test::imuwb_run({"calibrate", "mag", circle.string(), "--range", "auto"});
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("needs the unit to turn"), std::string::npos) << r.err;
+}

@@ -1,0 +1,97 @@
+// imuwb calibrate mag FILE [--planar] [--field-gauss F | --field-ut F] [--range T0:T1] [--out J]
+#include <fstream>
+#include <ostream>
+#include <stdexcept>
+
+#include <Eigen/Core>
+
+#include "cmd_decls.hpp"
+#include "imuwb/calib/magnetometer.hpp"
+#include "session_input.hpp"
+
+namespace imuwb::cli {
+
+const char* const kCalibrateUsage =
+    "Usage: imuwb calibrate mag FILE [--planar] [--field-gauss F | --field-ut F] [--range T0:T1]\n"
+    "                           [--out cal.json] [--json] [input options]\n"
+    "\n"
+    "Magnetometer hard and soft iron, in the VN-100's convention M' = C (M - B) (register 23,\n"
+    "Gauss), from a recording in which the unit turned:\n"
+    "  3-D (default): Li & Griffiths' ellipsoid fit, for rotations in every direction;\n"
+    "  --planar: Halir & Flusser's ellipse fit of x-y, for driving in circles; z is left alone.\n"
+    "Prints the offset B, the matrix C, |B| before and after (mean, spread, percent), the axis\n"
+    "ratio, the coverage of directions (and whether it is enough to trust the fit), for planar\n"
+    "data the heading error removed, and the $VNWRG,23 command. --out writes the same as JSON.\n"
+    "\n"
+    "Options:\n"
+    "  --planar          yaw-only data (driving in circles, a turntable)\n"
+    "  --field-gauss F   scale the corrected field to F (the local field strength);\n"
+    "  --field-ut F      the same in microtesla (default: the fitted radius)\n"
+    "  --out FILE        the calibration as JSON (with the register 23 command)\n"
+    "  --json            print the JSON instead of the text\n"
+    "\n" IMUWB_INPUT_HELP;
+
+int cmd_calibrate(const std::vector<std::string>& argv, Io& io) {
+    Args args(argv, {"planar", "json"});
+    std::set<std::string> known = kInputOptions;
+    known.insert({"planar", "field-gauss", "field-ut", "out", "json"});
+    args.allow_only(known);
+    const auto& pos = args.positional();
+    if (pos.size() != 2 || pos[0] != "mag")
+        throw std::invalid_argument("expects 'mag FILE' (imuwb calibrate mag FILE ...)");
+    calib::MagFitOptions o;
+    o.planar = args.flag("planar");
+    if (auto g = args.number("field-gauss")) o.field_gauss = *g;
+    if (auto u = args.number("field-ut")) {
+        if (o.field_gauss > 0) throw std::invalid_argument("give --field-gauss or --field-ut");
+        o.field_gauss = *u / 100.0;  // 1 G = 100 uT
+    }
+    if (args.value("field-gauss") || args.value("field-ut")) {
+        if (!(o.field_gauss > 0)) throw std::invalid_argument("the field strength must be > 0");
+    }
+    auto in = open_input("calibrate", pos[1], args, io);
+    std::optional<double> t0, t1;
+    if (parse_range(args, t0, t1))
+        throw std::invalid_argument(
+            "--range auto picks a stationary part; a calibration needs "
+            "the unit to turn: give T0:T1");
+    const auto& s = in.session;
+    const auto* mx = s.find("mag_x");
+    const auto* my = s.find("mag_y");
+    const auto* mz = s.find("mag_z");
+    if (!mx || !my || !mz) {
+        std::string have;
+        for (const auto& c : s.channels)
+            have += (have.empty() ? "" : ", ") + c.name;
+        throw std::runtime_error(
+            pos[1] + ": no magnetometer channels mag_x, mag_y, mag_z (it has: " + have + ")");
+    }
+    std::vector<Eigen::Vector3d> m;
+    m.reserve(s.size());
+    constexpr double kGaussPerTesla = 1e4;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (t0 && s.time_s[i] < *t0) continue;
+        if (t1 && s.time_s[i] > *t1) break;
+        m.emplace_back(mx->values[i] * kGaussPerTesla, my->values[i] * kGaussPerTesla,
+                       mz->values[i] * kGaussPerTesla);
+    }
+    const auto cal = calib::fit_magnetometer(m, o);
+    auto j = calib::to_json(cal);
+    j["source"] = pos[1];
+    if (auto out = args.value("out")) {
+        std::ofstream f(*out);
+        f << j.dump(2) << "\n";
+        if (!f) throw std::runtime_error(*out + ": cannot write the calibration");
+    }
+    if (cal.status != Status::Ok) {
+        io.err << "imuwb calibrate: " << pos[1] << ": " << cal.message << "\n";
+        return kExitFailure;
+    }
+    if (args.flag("json"))
+        io.out << j.dump(2) << "\n";
+    else
+        io.out << pos[1] << ": " << calib::describe(cal);
+    return kExitOk;
+}
+
+}  // namespace imuwb::cli
