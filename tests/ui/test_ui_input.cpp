@@ -13,6 +13,7 @@
 #include <QScrollBar>
 #include <QTabBar>
 #include <QTabWidget>
+#include <QValueAxis>
 #include <QWheelEvent>
 
 #include <gtest/gtest.h>
@@ -157,6 +158,19 @@ TEST(UserInput, OpeningFileAfterFileWhilePlotsAreZoomedNeverReadsTheOldSession) 
             EXPECT_NEAR(p->fullEnd(), s->time_s.back(), 1e-9 * std::max(1.0, s->time_s.back()))
                 << name << " " << p->objectName().toStdString();
             EXPECT_GT(p->series(0)->count(), 1) << name;
+            // Round ticks (1, 2, 5 x 10^k) on both axes, by the shared rules.
+            for (QValueAxis* a : {p->xAxis(), p->yAxis()}) {
+                EXPECT_EQ(a->tickType(), QValueAxis::TicksDynamic) << name;
+                const double step = a->tickInterval();
+                const double m = step / std::pow(10.0, std::floor(std::log10(step) + 1e-12));
+                EXPECT_TRUE(std::abs(m - 1) < 1e-6 || std::abs(m - 2) < 1e-6 ||
+                            std::abs(m - 5) < 1e-6)
+                    << name << " " << p->objectName().toStdString() << ": tick step " << step;
+            }
+        }
+        // A VN-100's field (about 50 uT) reads in microtesla, not 0.000047 T.
+        if (auto* mag = w.overview()->plot(Group::Mag); mag->traceCount() > 0) {
+            EXPECT_EQ(mag->shownPrefix(), QString::fromUtf8("\u00b5")) << name;
         }
         EXPECT_TRUE(same_span(plots)) << name << " after opening";
         click_every_tab(w);

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "imuwb/common/axis_ticks.hpp"
+
 #include "decimator.hpp"
 #include "display_units.hpp"
 #include "table_export.hpp"
@@ -129,3 +131,55 @@ TEST(TableExport, WritesEveryCellInEachFormat) {
 }
 
 }  // namespace
+
+// The shared tick rules (imuwb/common/axis_ticks.hpp): the screen's 83.0 / 165.9 / 248.9 s and
+// 0.0022 / 0.0010 / -0.0002 rad/s become round numbers; 0.000047 T reads 47 uT.
+TEST(AxisTicks, RoundStepsJustTheDecimalsNeededAndNoMinusZero) {
+    using namespace imuwb::ticks;
+    const Linear t = linear(0.0, 331.9, 4);
+    EXPECT_EQ(t.step, 100.0);
+    ASSERT_EQ(t.values.size(), 4u);
+    EXPECT_EQ(label(t.values[1], t), "100");
+    const Linear small = linear(-0.00023, 0.0022, 5);
+    EXPECT_DOUBLE_EQ(small.step, 0.0005);
+    EXPECT_EQ(small.decimals, 4);
+    for (double v : small.values) {
+        const std::string s = label(v, small);
+        EXPECT_NE(s, "-0.0000") << v;
+        // At most 2 significant digits of step: 0.0005 -> every label a multiple of it.
+        EXPECT_NEAR(std::remainder(v, small.step), 0.0, 1e-12) << s;
+    }
+    EXPECT_EQ(label(-1e-20, small), "0.0000");
+    EXPECT_EQ(label_format(small), "%.4f");
+    // 1-2-5 only.
+    for (double span : {0.37, 3.7, 41.0, 999.0, 1234.5, 7e-6})
+        for (int target : {3, 5, 8}) {
+            const double s = linear(0.0, span, target).step;
+            const double m = s / std::pow(10.0, std::floor(std::log10(s) + 1e-12));
+            EXPECT_TRUE(std::abs(m - 1) < 1e-9 || std::abs(m - 2) < 1e-9 || std::abs(m - 5) < 1e-9)
+                << span << " " << target << ": step " << s;
+        }
+}
+
+TEST(AxisTicks, LogAxesLabelEveryDecadeAndMinorsWhenFewDecadesShow) {
+    using namespace imuwb::ticks;
+    const Log wide = logarithmic(2e-6, 3e-3);
+    EXPECT_EQ(wide.major.size(), 3u);  // 1e-5, 1e-4, 1e-3
+    EXPECT_FALSE(wide.label_minor);
+    const Log narrow = logarithmic(1.2, 30.0);  // after a zoom: only "10" was labelled
+    ASSERT_EQ(narrow.major.size(), 1u);
+    EXPECT_TRUE(narrow.label_minor);
+    EXPECT_GE(narrow.minor.size(), 3u);  // 2, 5, 20
+    EXPECT_EQ(log_label(1e-4), "1e-04");
+    EXPECT_EQ(log_label(20.0), "20");
+}
+
+TEST(AxisTicks, SiPrefixPutsTheValuesBetweenOneAndAThousand) {
+    using namespace imuwb::ticks;
+    EXPECT_EQ(prefix_for(4.7e-5).symbol, "u");  // 47 uT
+    EXPECT_DOUBLE_EQ(prefix_for(4.7e-5).factor, 1e6);
+    EXPECT_EQ(prefix_for(2.2e-3).symbol, "m");  // 2.2 mrad/s
+    EXPECT_EQ(prefix_for(9.81).symbol, "");
+    EXPECT_EQ(prefix_for(0.0).symbol, "");
+    EXPECT_EQ(prefix_for(4500.0).symbol, "k");
+}

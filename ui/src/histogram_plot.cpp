@@ -1,5 +1,8 @@
 #include "histogram_plot.hpp"
 
+#include "imuwb/common/axis_ticks.hpp"
+#include "time_series_plot.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -40,8 +43,14 @@ void HistogramPlot::clear() {
 }
 
 void HistogramPlot::setHistogram(const QString& name, const analysis::Histogram& h,
-                                 const analysis::ChannelStats& st, const QString& unit,
-                                 double scale) {
+                                 const analysis::ChannelStats& st, const QString& unit_in,
+                                 double scale_in) {
+    // The SI prefix of the value range (47e-6 T reads 47 uT); counts are whole numbers.
+    const double span =
+        h.bins() > 0 ? std::max(std::abs(h.edge(0)), std::abs(h.edge(h.bins()))) : 0.0;
+    const ticks::Prefix prefix = ticks::prefix_for(span * std::abs(scale_in));
+    const double scale = scale_in * prefix.factor;
+    const QString unit = QString::fromStdString(prefix.display) + unit_in;
     QList<QPointF> bars, curve;
     double top = 1.0;
     bars.reserve(static_cast<qsizetype>(h.bins()) * 2 + 2);
@@ -62,9 +71,27 @@ void HistogramPlot::setHistogram(const QString& name, const analysis::Histogram&
     if (h.bins() > 0) {
         double a = h.edge(0) * scale, b = h.edge(h.bins()) * scale;
         if (a > b) std::swap(a, b);
+        // Snapped to round ticks, fixed count: no dynamic ticks to outlive a zoom.
+        const ticks::Linear t = ticks::linear(a, b > a ? b : a + 1e-12, 5);
+        if (!t.values.empty()) {
+            a = std::min(a, std::floor(a / t.step + 1e-9) * t.step);
+            b = std::max(b, std::ceil(b / t.step - 1e-9) * t.step);
+            x_->setTickType(QValueAxis::TicksFixed);
+            x_->setTickCount(static_cast<int>(std::llround((b - a) / t.step)) + 1);
+            x_->setLabelFormat(QString::fromStdString(ticks::label_format(t)));
+        }
         x_->setRange(a, b > a ? b : a + 1e-12);
     }
-    y_->setRange(0, top * 1.08);
+    {
+        // Counts: whole, round steps, the top snapped to a tick.
+        ticks::Linear t = ticks::linear(0, std::max(4.0, top * 1.08), 4);
+        const double step = std::max(1.0, t.step);
+        const double y1 = std::ceil(std::max(4.0, top * 1.08) / step - 1e-9) * step;
+        y_->setTickType(QValueAxis::TicksFixed);
+        y_->setTickCount(static_cast<int>(std::llround(y1 / step)) + 1);
+        y_->setLabelFormat(QStringLiteral("%.0f"));
+        y_->setRange(0, y1);
+    }
     x_->setTitleText(unit);
     const auto f = [](double v) { return QString::fromStdString(noise::format_number(v, 5)); };
     chart()->setTitle(tr("%1: mean %2, std %3, min %4, max %5 %6 (%7 bins, %8)")

@@ -19,8 +19,9 @@ class PlotView : public QChartView {
 
     // Zoom/pan on the horizontal axis only (time series) or on both (log-log plots).
     void setHorizontalOnly(bool on) { horizontal_only_ = on; }
-    // Back to the full range (the owner decides what that is: resetRequested()).
-    void resetZoom();
+    // Back to the full range (the owner decides what that is: resetRequested()). Virtual: a plot
+    // with round dynamic ticks sets its ticks before its range (TimeSeriesPlot).
+    virtual void resetZoom();
     void zoomBy(double factor);   // > 1 zooms in, around the centre
     void panBy(double fraction);  // of the visible width, positive to the right
 

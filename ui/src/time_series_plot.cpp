@@ -6,6 +6,8 @@
 #include <QChart>
 #include <QPainter>
 
+#include "imuwb/common/axis_ticks.hpp"
+
 namespace imuwb::ui {
 
 TimeSeriesPlot::TimeSeriesPlot(const QString& title, QWidget* parent)
@@ -23,8 +25,14 @@ TimeSeriesPlot::TimeSeriesPlot(const QString& title, QWidget* parent)
     // Dense traces on screen without antialiasing (a few times faster to paint); exports set
     // their own render hints.
     setRenderHint(QPainter::Antialiasing, false);
+    // Ticks follow every range change at once: a tick interval left from the previous range
+    // (0.5 s of a 4 s file, then a 1 h file) made Qt lay out thousands of labels.
+    connect(x_, &QValueAxis::rangeChanged, this,
+            [this](double lo, double hi) { apply_ticks(x_, lo, hi, 6); });
+    connect(y_, &QValueAxis::rangeChanged, this,
+            [this](double lo, double hi) { apply_ticks(y_, lo, hi, 5); });
     connect(x_, &QValueAxis::rangeChanged, this, &TimeSeriesPlot::onRangeChanged);
-    connect(this, &PlotView::resetRequested, this, [this] { setVisibleRange(full0_, full1_); });
+
     setMinimumHeight(160);
 }
 
@@ -54,8 +62,22 @@ void TimeSeriesPlot::setTraces(std::vector<Trace> traces, double t0, double t1) 
 
 void TimeSeriesPlot::setUnit(const QString& unit, double scale) {
     scale_ = scale;
+    unit_ = unit;
     y_->setTitleText(unit);
     refresh();
+}
+
+void apply_ticks(QValueAxis* axis, double lo, double hi, int target) {
+    // Round numbers (1, 2, 5 x 10^k) with just the decimals they need: the shared tick rules.
+    const ticks::Linear t = ticks::linear(lo, hi, target);
+    if (t.values.empty() || t.values.size() > 50) {
+        axis->setTickType(QValueAxis::TicksFixed);  // never thousands of labels
+        return;
+    }
+    axis->setTickType(QValueAxis::TicksDynamic);
+    axis->setTickAnchor(t.first);
+    axis->setTickInterval(t.step);
+    axis->setLabelFormat(QString::fromStdString(ticks::label_format(t)));
 }
 
 void TimeSeriesPlot::setSelection(double t0, double t1) {
@@ -66,7 +88,15 @@ void TimeSeriesPlot::setSelection(double t0, double t1) {
 
 void TimeSeriesPlot::setVisibleRange(double t0, double t1) {
     if (!(t1 > t0)) return;
+    // Ticks before the range: Qt lays the axis out inside setRange, with the tick interval it
+    // has then (a 0.5 s interval left from a 4 s file on a 1 h range: thousands of labels).
+    apply_ticks(x_, t0, t1, 6);
     x_->setRange(t0, t1);
+}
+
+void TimeSeriesPlot::resetZoom() {
+    setVisibleRange(full0_, full1_);  // not QChart::zoomReset(): that sets the range first
+    emit resetRequested();
 }
 
 void TimeSeriesPlot::onRangeChanged(double t0, double t1) {
@@ -80,21 +110,32 @@ qsizetype TimeSeriesPlot::refresh() {
     refreshing_ = true;
     const double t0 = x_->min(), t1 = x_->max();
     const int pixels = std::max(50, static_cast<int>(chart()->plotArea().width()));
+    // The visible range first: it picks the SI prefix (47e-6 T reads 47 uT).
     double lo = INFINITY, hi = -INFINITY;
-    qsizetype drawn = 0;
-    for (std::size_t i = 0; i < traces_.size(); ++i) {
-        // Min and max of every pixel column: the extremes are kept, half the points of 4/column.
-        QList<QPointF> pts = traces_[i].data.points(t0, t1, pixels, scale_, true);
+    for (const auto& tr : traces_) {
         double a = 0, b = 0;
-        if (traces_[i].data.range(t0, t1, a, b)) {
+        if (tr.data.range(t0, t1, a, b)) {
             lo = std::min(lo, std::min(a * scale_, b * scale_));
             hi = std::max(hi, std::max(a * scale_, b * scale_));
         }
+    }
+    const ticks::Prefix prefix =
+        lo <= hi ? ticks::prefix_for(std::max(std::abs(lo), std::abs(hi))) : ticks::Prefix{};
+    const double k = scale_ * prefix.factor;
+    qsizetype drawn = 0;
+    for (std::size_t i = 0; i < traces_.size(); ++i) {
+        // Min and max of every pixel column: the extremes are kept, half the points of 4/column.
+        QList<QPointF> pts = traces_[i].data.points(t0, t1, pixels, k, true);
         drawn += pts.size();
         series_[static_cast<qsizetype>(i)]->replace(pts);
     }
+    y_->setTitleText(unit_.isEmpty() ? QString() : QString::fromStdString(prefix.display) + unit_);
+    shown_prefix_ = QString::fromStdString(prefix.display);
     if (lo <= hi) {
+        lo *= prefix.factor;
+        hi *= prefix.factor;
         const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(std::abs(lo) * 1e-3, 1e-12);
+        apply_ticks(y_, lo - pad, hi + pad, 5);
         y_->setRange(lo - pad, hi + pad);
     }
     refreshing_ = false;

@@ -31,6 +31,7 @@ class TimeSeriesPlot : public PlotView {
     void setUnit(const QString& unit, double scale);
     void setSelection(double t0, double t1);  // shaded band; t1 <= t0 hides it
     void setVisibleRange(double t0, double t1);
+    void resetZoom() override;
     double visibleBegin() const { return x_->min(); }
     double visibleEnd() const { return x_->max(); }
     double fullBegin() const { return full0_; }
@@ -38,6 +39,10 @@ class TimeSeriesPlot : public PlotView {
     // Re-decimates for the visible range (called on every axis change); returns the points drawn.
     qsizetype refresh();
     QLineSeries* series(int i) const { return series_.value(i); }
+    // The SI prefix the y axis shows now ("", "m", "\u00b5", ...), chosen from the visible range.
+    QString shownPrefix() const { return shown_prefix_; }
+    QValueAxis* xAxis() const { return x_; }
+    QValueAxis* yAxis() const { return y_; }
     int traceCount() const { return static_cast<int>(traces_.size()); }
 
   signals:
@@ -58,7 +63,12 @@ class TimeSeriesPlot : public PlotView {
     double full0_ = 0.0, full1_ = 1.0;
     double sel0_ = 0.0, sel1_ = 0.0;
     double scale_ = 1.0;
+    QString unit_;
+    QString shown_prefix_;
     bool refreshing_ = false;
 };
+
+// Round ticks on a value axis by the shared rules (imuwb/common/axis_ticks.hpp).
+void apply_ticks(QValueAxis* axis, double lo, double hi, int target);
 
 }  // namespace imuwb::ui

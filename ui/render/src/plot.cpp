@@ -2,6 +2,7 @@
 #include "imuwb/render/plot.hpp"
 
 #include "fonts.hpp"
+#include "imuwb/common/axis_ticks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -146,31 +147,13 @@ QColor series_color(std::size_t i) {
     return palette[i % (sizeof(palette) / sizeof(palette[0]))];
 }
 
+// The tick rules live once, in imuwb/common/axis_ticks.hpp (the workstation uses them too).
 std::vector<double> linear_ticks(double lo, double hi, int target) {
-    std::vector<double> out;
-    if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return out;
-    const double raw = (hi - lo) / std::max(target, 1);
-    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-    double step = mag;
-    for (double f : {1.0, 2.0, 5.0, 10.0}) {
-        step = f * mag;
-        if (step >= 0.7 * raw) break;  // the nice step nearest to the wanted one
-    }
-    const double first = std::ceil(lo / step - 1e-9) * step;
-    for (double v = first; v <= hi + step * 1e-9; v += step) {
-        out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
-        if (out.size() > 100) break;
-    }
-    return out;
+    return ticks::linear(lo, hi, target).values;
 }
 
 std::vector<double> decade_ticks(double lo, double hi) {
-    std::vector<double> out;
-    if (!(lo > 0) || !(hi >= lo)) return out;
-    for (double e = std::ceil(std::log10(lo) - 1e-9); e <= std::floor(std::log10(hi) + 1e-9);
-         e += 1)
-        out.push_back(std::pow(10.0, e));
-    return out;
+    return ticks::logarithmic(lo, hi).major;
 }
 
 QString tick_label(double v) {
@@ -225,11 +208,20 @@ void draw_plot(QPainter& painter, const QRectF& rect, const Plot& plot) {
     const Range rx = finish(data_range_x(plot), plot.x), ry = finish(data_range_y(plot), plot.y);
 
     // Tick labels decide the left margin.
-    const auto yt = ylog ? decade_ticks(ry.lo, ry.hi) : linear_ticks(ry.lo, ry.hi, 5);
-    const auto xt = xlog ? decade_ticks(rx.lo, rx.hi) : linear_ticks(rx.lo, rx.hi, 6);
+    const ticks::Linear ylin = ticks::linear(ry.lo, ry.hi, 5),
+                        xlin = ticks::linear(rx.lo, rx.hi, 6);
+    const auto yt = ylog ? decade_ticks(ry.lo, ry.hi) : ylin.values;
+    const auto xt = xlog ? decade_ticks(rx.lo, rx.hi) : xlin.values;
+    // Labels by the shared rules: decimals from the step on linear axes, decades on log axes.
+    auto ylabel = [&](double v) {
+        return QString::fromStdString(ylog ? ticks::log_label(v) : ticks::label(v, ylin));
+    };
+    auto xlabel = [&](double v) {
+        return QString::fromStdString(xlog ? ticks::log_label(v) : ticks::label(v, xlin));
+    };
     double ylab_w = 0;
     for (double v : yt)
-        ylab_w = std::max(ylab_w, fm.horizontalAdvance(tick_label(v)));
+        ylab_w = std::max(ylab_w, fm.horizontalAdvance(ylabel(v)));
     const double gap = 3 * s;
     const double left = rect.left() + fm.height() + gap + ylab_w + gap;
     const double top = rect.top() + (plot.title.isEmpty() ? gap : tfm.height() + gap);
@@ -282,7 +274,7 @@ void draw_plot(QPainter& painter, const QRectF& rect, const Plot& plot) {
         painter.setPen(grid);
         painter.drawLine(QPointF(px, area.top()), QPointF(px, area.bottom()));
         painter.setPen(Qt::black);
-        const QString t = tick_label(v);
+        const QString t = xlabel(v);
         const double w = fm.horizontalAdvance(t);
         painter.drawText(QRectF(px - w / 2 - gap, area.bottom() + gap, w + 2 * gap, fm.height()),
                          Qt::AlignHCenter | Qt::AlignTop, t);
@@ -295,7 +287,7 @@ void draw_plot(QPainter& painter, const QRectF& rect, const Plot& plot) {
         painter.setPen(Qt::black);
         painter.drawText(
             QRectF(area.left() - gap - ylab_w, py - fm.height() / 2, ylab_w, fm.height()),
-            Qt::AlignRight | Qt::AlignVCenter, tick_label(v));
+            Qt::AlignRight | Qt::AlignVCenter, ylabel(v));
     }
 
     // Axis labels.
