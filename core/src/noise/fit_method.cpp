@@ -61,8 +61,6 @@ Eigen::VectorXd bounded_ls(const Eigen::MatrixXd& Aw, const Eigen::VectorXd& b,
     for (Eigen::Index c = 0; c < nc; ++c)
         feasible = feasible && x(c) <= u(c) * (1.0 + 1e-12);
     if (feasible) return x;
-    double best = INFINITY;
-    Eigen::VectorXd best_x = x.cwiseMin(u);
     // One choice of held columns: the rest by NNLS; false when it breaks a bound.
     auto attempt = [&](unsigned mask, Eigen::VectorXd& xc) {
         Eigen::VectorXd rhs = b;
@@ -82,12 +80,48 @@ Eigen::VectorXd bounded_ls(const Eigen::MatrixXd& Aw, const Eigen::VectorXd& b,
         for (std::size_t i = 0; i < free.size(); ++i)
             F.col(static_cast<Eigen::Index>(i)) = Aw.col(free[i]);
         const Eigen::VectorXd xf = nnls(F, rhs).x;
+        bool ok = true;
         for (std::size_t i = 0; i < free.size(); ++i) {
-            if (xf(static_cast<Eigen::Index>(i)) > u(free[i]) * (1.0 + 1e-12)) return false;
             xc(free[i]) = xf(static_cast<Eigen::Index>(i));
+            ok = ok && xf(static_cast<Eigen::Index>(i)) <= u(free[i]) * (1.0 + 1e-12);
         }
-        return true;
+        return ok;
     };
+    // Fast path: hold the worst offender at its bound, again until feasible (a few NNLS); it is
+    // the optimum when no held column would rather go below its bound (the gradient there says).
+    {
+        unsigned mask = 0;
+        for (Eigen::Index round = 0; round < nc; ++round) {
+            Eigen::Index worst = -1;
+            double ratio = 1.0 + 1e-12;
+            for (Eigen::Index c = 0; c < nc; ++c)
+                if (!(mask & (1u << c)) && u(c) > 0 && x(c) / u(c) > ratio) {
+                    ratio = x(c) / u(c);
+                    worst = c;
+                }
+            if (worst < 0) break;
+            mask |= 1u << worst;
+            Eigen::VectorXd xc;
+            if (!attempt(mask, xc)) {
+                if (xc.size() != nc) break;  // an infinite bound held: the search below
+                x = xc;  // still infeasible: the next round holds the next offender
+                continue;
+            }
+            const Eigen::VectorXd grad = Aw.transpose() * (b - Aw * xc);
+            bool optimal = true;
+            for (Eigen::Index c = 0; c < nc; ++c)
+                if ((mask & (1u << c)) && grad(c) < -1e-12 * (1.0 + std::abs(grad(c))))
+                    optimal = false;
+            if (optimal) {
+                for (Eigen::Index c = 0; c < nc; ++c)
+                    at_upper[static_cast<std::size_t>(c)] = (mask & (1u << c)) != 0;
+                return xc;
+            }
+            break;  // not the optimum: the exhaustive search below decides
+        }
+    }
+    double best = INFINITY;
+    Eigen::VectorXd best_x = x.cwiseMin(u);
     for (unsigned mask = 1; mask < (1u << nc); ++mask) {
         Eigen::VectorXd xc;
         if (!attempt(mask, xc)) continue;
@@ -271,15 +305,19 @@ MethodResult fit_method(const analysis::AllanResult& allan, SensorQuantity quant
         const double xpk = kPeriodicPeakX / std::numbers::pi;  // tau_peak = xpk / f
         const double f_hi = xpk / tau_lo, f_lo = xpk / tau_hi;
         const Fit without_sin = fit_states(p, st);
-        // The deviance with a sinusoid at f beside the terms the data needed without it.
+        // The deviance with a sinusoid at f beside the terms the data needed without it. The
+        // search uses three re-weighting passes (it only ranks frequencies); the kept model is
+        // fitted with all of them.
+        Problem search = p;
+        search.passes = std::min(p.passes, 3);
         auto deviance_at = [&](double f) {
-            set_periodic_column(p, pts, f);
+            set_periodic_column(search, pts, f);
             auto s2 = st;
             s2[kSin] = State::Free;
-            const Fit fit = fit_states(p, s2);
+            const Fit fit = fit_states(search, s2);
             return fit.x(static_cast<Eigen::Index>(kSin)) > 0 ? fit.deviance : INFINITY;
         };
-        const int steps = std::max(1, static_cast<int>(std::ceil(std::log10(f_hi / f_lo) * 24.0)));
+        const int steps = std::max(1, static_cast<int>(std::ceil(std::log10(f_hi / f_lo) * 16.0)));
         const double step = std::pow(f_hi / f_lo, 1.0 / steps);
         double best_dev = INFINITY, best_fs = kNaN;
         for (int i = 0; i <= steps; ++i) {
@@ -296,7 +334,7 @@ MethodResult fit_method(const analysis::AllanResult& allan, SensorQuantity quant
             double a = std::log(best_fs / step), b = std::log(best_fs * step);
             double c = b - g * (b - a), d = a + g * (b - a);
             double fc = deviance_at(std::exp(c)), fd = deviance_at(std::exp(d));
-            for (int i = 0; i < 25; ++i) {
+            for (int i = 0; i < 20; ++i) {
                 if (fc < fd) {
                     b = d;
                     d = c;
