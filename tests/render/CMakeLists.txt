@@ -18,11 +18,12 @@ imuwb_add_test(NAME test_render_cli
   TIMEOUT 300
   QT)
 # Batch reports: sessions analysed on two worker threads.
+# Under ThreadSanitizer the concurrent batch takes about 160 s on 2 cores (fresh root, session 5).
 imuwb_add_test(NAME test_render_batch
   SOURCES test_render_batch.cpp
   LIBS imuwb_cli
   LABEL threads
-  TIMEOUT 300
+  TIMEOUT 600
   QT)
 # The package's desktop file, metainfo, MIME type and icons (source tree).
 imuwb_add_test(NAME test_packaging_files
