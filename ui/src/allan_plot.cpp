@@ -185,6 +185,15 @@ void AllanPlot::setChannels(std::shared_ptr<const pipeline::AnalysisReport> repo
     }
 }
 
+void AllanPlot::addUnlisted(QLineSeries* line, const QList<QPointF>& pts) {
+    line->replace(pts);
+    chart()->addSeries(line);
+    line->attachAxis(x_);
+    line->attachAxis(y_);
+    for (auto* m : chart()->legend()->markers(line))
+        m->setVisible(false);
+}
+
 void AllanPlot::addAsymptotes(const Curve& c, double tau_lo, double tau_hi) {
     if (!c.channel->noise || c.channel->noise->status != Status::Ok) return;
     const auto& n = *c.channel->noise;
@@ -235,12 +244,7 @@ void AllanPlot::addAsymptotes(const Curve& c, double tau_lo, double tau_hi) {
             QColor col = c.colour;
             if (!inside) col.setAlpha(70);
             line->setPen(QPen(col, inside ? 2.0 : 1.0, inside ? Qt::DashLine : Qt::DotLine));
-            line->replace(pts);
-            chart()->addSeries(line);
-            line->attachAxis(x_);
-            line->attachAxis(y_);
-            for (auto* m : chart()->legend()->markers(line))
-                m->setVisible(false);
+            addUnlisted(line, pts);
             if (inside) spans_.push_back({d.term, c.channel->name, a, b});
         };
         segment(tau_lo, in_lo, false);
@@ -270,12 +274,7 @@ void AllanPlot::addAsymptotes(const Curve& c, double tau_lo, double tau_hi) {
         auto* line = new QLineSeries;
         line->setName(tr("%1 sinusoid %2 Hz").arg(axis, num(per.frequency_hz, 3)));
         line->setPen(QPen(c.colour.darker(120), 1.4, Qt::DashDotLine));
-        line->replace(pts);
-        chart()->addSeries(line);
-        line->attachAxis(x_);
-        line->attachAxis(y_);
-        for (auto* m : chart()->legend()->markers(line))
-            m->setVisible(false);
+        addUnlisted(line, pts);
         ++periodic_;
         const double top = per.amplitude * noise::periodic_dev(per.frequency_hz, per.tau_peak);
         labels_.push_back({QPointF(per.tau_peak, top * scale_),

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include <QLineSeries>
 #include <QLogValueAxis>
 #include <QScatterSeries>
 
@@ -55,6 +56,8 @@ class AllanPlot : public PlotView {
         QColor colour;
     };
     void addAsymptotes(const Curve& c, double tau_lo, double tau_hi);
+    // A line on both axes, kept out of the legend (asymptotes, the sinusoid).
+    void addUnlisted(QLineSeries* line, const QList<QPointF>& pts);
 
     std::shared_ptr<const pipeline::AnalysisReport> report_;
     std::vector<Curve> curves_;

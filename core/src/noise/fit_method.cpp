@@ -103,7 +103,6 @@ Eigen::VectorXd bounded_ls(const Eigen::MatrixXd& Aw, const Eigen::VectorXd& b,
             mask |= 1u << worst;
             Eigen::VectorXd xc;
             if (!attempt(mask, xc)) {
-                if (xc.size() != nc) break;  // an infinite bound held: the search below
                 x = xc;  // still infeasible: the next round holds the next offender
                 continue;
             }

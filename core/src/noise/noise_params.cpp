@@ -165,17 +165,17 @@ std::vector<Pt> usable_points(const analysis::AllanResult& allan) {
 }
 
 namespace {
-bool checked(const std::vector<Pt>& pts, const Pt& p) {
-    const bool any =
-        std::any_of(pts.begin(), pts.end(), [](const Pt& q) { return q.m >= kBoundMinFactor; });
-    return !any || p.m >= kBoundMinFactor;
+// Points held against a term: m >= kBoundMinFactor, or every point when none is.
+bool any_checked(const std::vector<Pt>& pts) {
+    return std::any_of(pts.begin(), pts.end(), [](const Pt& q) { return q.m >= kBoundMinFactor; });
 }
 }  // namespace
 
 double curve_upper_bound(const std::vector<Pt>& pts, Term t) {
+    const bool any = any_checked(pts);
     double best = kNaN;
     for (const auto& p : pts) {
-        if (!checked(pts, p)) continue;
+        if (any && p.m < kBoundMinFactor) continue;
         const double b = p.bound / std::sqrt(term_basis(t, p.tau));
         if (std::isnan(best) || b < best) best = b;
     }
@@ -183,9 +183,10 @@ double curve_upper_bound(const std::vector<Pt>& pts, Term t) {
 }
 
 BoundCheck bound_check(const std::vector<Pt>& pts, Term t, double value) {
+    const bool any = any_checked(pts);
     BoundCheck worst{-1.0, kNaN};
     for (const auto& p : pts) {
-        if (!checked(pts, p)) continue;
+        if (any && p.m < kBoundMinFactor) continue;
         const double ratio = value * std::sqrt(term_basis(t, p.tau)) / p.bound;
         if (ratio > worst.ratio) worst = {ratio, p.tau};
     }
