@@ -24,10 +24,20 @@ if(IMUWB_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "IMUWB_FUZZ needs clang (configure with CMAKE_CXX_COMPILER=clang++-14)")
   endif()
-  # Instrument everything for coverage; the fuzzer main is linked only into fuzz targets.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  # ASan + UBSan everywhere; libFuzzer's coverage instrumentation (fuzzer-no-link) only in the
+  # libraries the fuzz targets exercise (imuwb_core_library(... FUZZED)) and the targets
+  # themselves: its comparison hooks made the numeric tests of the same tree (the asan preset)
+  # up to 30 times slower than ASan alone, for coverage nobody reads. The fuzzer main is linked
+  # only into fuzz targets.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# imuwb_fuzz_coverage(target): libFuzzer's coverage instrumentation, when IMUWB_FUZZ is on.
+function(imuwb_fuzz_coverage target)
+  if(IMUWB_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
 
 # Eigen produces -Wmaybe-uninitialized false positives on GCC 12 at -O2. GCC 12's inlined
 # std::string copies give -Warray-bounds / -Wrestrict / -Wstringop-overflow false positives (GCC

@@ -5,7 +5,7 @@
 # None of them links Qt. The serial link (QtCore + Qt SerialPort) will be its own target, imuwb_link.
 
 function(imuwb_core_library name)
-  cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(L "FUZZED" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
   file(GLOB_RECURSE hdrs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/imuwb/${name}/*.hpp)
   if(NOT srcs)  # an area with headers only (so far)
@@ -18,7 +18,12 @@ function(imuwb_core_library name)
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(imuwb_${name} PUBLIC imuwb_common ${L_DEPS} PRIVATE imuwb_warnings)
   set_target_properties(imuwb_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  imuwb_use_pch(imuwb_${name} core)
+  if(L_FUZZED AND IMUWB_FUZZ)  # a tests/fuzz target feeds it: coverage-instrumented
+    imuwb_fuzz_coverage(imuwb_${name})
+    imuwb_use_pch(imuwb_${name} core_fuzz)  # clang refuses a header made without the coverage flag
+  else()
+    imuwb_use_pch(imuwb_${name} core)
+  endif()
 endfunction()
 
 add_library(imuwb_common INTERFACE)
@@ -27,12 +32,16 @@ target_compile_definitions(imuwb_common INTERFACE IMUWB_VERSION="${PROJECT_VERSI
 target_link_libraries(imuwb_common INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
 if(IMUWB_PCH)
   imuwb_pch_owner(imuwb_pch_core PIC HEADERS ${IMUWB_PCH_CORE} LIBS imuwb_common)
+  if(IMUWB_FUZZ)
+    imuwb_pch_owner(imuwb_pch_core_fuzz PIC HEADERS ${IMUWB_PCH_CORE} LIBS imuwb_common
+                    OPTIONS -fsanitize=fuzzer-no-link)
+  endif()
 endif()
 
-imuwb_core_library(protocol)
+imuwb_core_library(protocol FUZZED)
 imuwb_core_library(analysis DEPS Threads::Threads)
 imuwb_core_library(noise DEPS imuwb_analysis)
-imuwb_core_library(session DEPS imuwb_protocol)
+imuwb_core_library(session DEPS imuwb_protocol FUZZED)
 
 # Third-party file formats, each behind its own target.
 find_package(PkgConfig REQUIRED)
@@ -51,15 +60,15 @@ target_include_directories(imuwb_rosbag_storage SYSTEM INTERFACE
 target_link_libraries(imuwb_rosbag_storage INTERFACE rosbag_storage roscpp_serialization rostime
   cpp_common console_bridge roslz4 boost_filesystem)
 
-imuwb_core_library(bag1 DEPS imuwb_session imuwb_rosbag_storage)
-imuwb_core_library(bag2 DEPS imuwb_session SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4)
-imuwb_core_library(matlab DEPS imuwb_session PkgConfig::MATIO ZLIB::ZLIB)
+imuwb_core_library(bag1 DEPS imuwb_session imuwb_rosbag_storage FUZZED)
+imuwb_core_library(bag2 DEPS imuwb_session SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4 FUZZED)
+imuwb_core_library(matlab DEPS imuwb_session PkgConfig::MATIO ZLIB::ZLIB FUZZED)
 imuwb_core_library(io DEPS imuwb_session imuwb_bag1 imuwb_bag2 imuwb_matlab)
 # Statistics + Allan + noise parameters + datasheet comparison of a whole session (CLI, GUI, report).
 imuwb_core_library(pipeline DEPS imuwb_session imuwb_analysis imuwb_noise Threads::Threads)
 
 # The virtual VN-100 (device model, noise model, pseudo-terminal runner). Plain C++ + POSIX.
-imuwb_core_library(sim DEPS imuwb_protocol imuwb_session imuwb_noise Threads::Threads util)
+imuwb_core_library(sim DEPS imuwb_protocol imuwb_session imuwb_noise Threads::Threads util FUZZED)
 # Calibration outputs (Kalibr imu.yaml, OpenVINS/VINS-Fusion YAML, plain JSON) from an analysis.
 imuwb_core_library(calib DEPS imuwb_pipeline imuwb_noise)
 

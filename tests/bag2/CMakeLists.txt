@@ -1,5 +1,3 @@
-foreach(what cdr mcap db3 shared)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${what}.cpp)
-    imuwb_add_test(NAME test_bag2_${what} SOURCES test_${what}.cpp LIBS imuwb_bag2 LABEL bag2)
-  endif()
-endforeach()
+# ROS 2 bags (imuwb_bag2: CDR, MCAP, sqlite db3): one executable, compiled in unity batches.
+imuwb_add_test(NAME test_bag2 SOURCES test_cdr.cpp test_mcap.cpp test_db3.cpp test_shared.cpp
+               LIBS imuwb_bag2 LABEL bag2)

@@ -22,11 +22,11 @@ using imuwb::bag2::test::vn_line;
 
 namespace {
 
-constexpr double kExact = 0.0;        // doubles copied bit for bit through CDR
-constexpr double kTextParse = 1e-12;  // decimal text parsed on both sides
-constexpr double kGaussToT = 1e-4;    // vectornav-protocol.md 7.1
+constexpr double kDb3Exact = 0.0;        // doubles copied bit for bit through CDR
+constexpr double kDb3TextParse = 1e-12;  // decimal text parsed on both sides
+constexpr double kDb3GaussToT = 1e-4;    // vectornav-protocol.md 7.1
 
-constexpr std::int64_t kT0 = 1700000000LL * 1000000000LL;
+constexpr std::int64_t kDb3T0 = 1700000000LL * 1000000000LL;
 
 class Db3Writer {
   public:
@@ -73,7 +73,7 @@ class Db3Writer {
     sqlite3* db_ = nullptr;
 };
 
-double gyro_of(int i) {
+double db3_gyro_of(int i) {
     return 0.002 * i;
 }
 std::string ymr_body(int i) {
@@ -97,9 +97,9 @@ std::filesystem::path make_bag(const std::string& name) {
     w.topic(3, "/raw", "my_driver/msg/RawVn");
     w.topic(4, "/rosout", "rcl_interfaces/msg/Log");
     for (int i = 0; i < 20; ++i) {
-        const std::int64_t t = kT0 + i * 20000000LL;
+        const std::int64_t t = kDb3T0 + i * 20000000LL;
         const double q[4] = {0, 0, 0, 1};
-        const double g[3] = {gyro_of(i), 0.5, -gyro_of(i)};
+        const double g[3] = {db3_gyro_of(i), 0.5, -db3_gyro_of(i)};
         const double a[3] = {0.1, 0.2, -9.81 + 0.001 * i};
         CdrWriter imu;
         imu.imu(1700000000, static_cast<std::uint32_t>(i * 20000000), q, g, a);
@@ -115,7 +115,7 @@ std::filesystem::path make_bag(const std::string& name) {
     }
     CdrWriter log;
     log.header(1, 2, "").put<std::uint8_t>(20).str("node").str("hello");
-    w.message(4, kT0, log.finish());
+    w.message(4, kDb3T0, log.finish());
     return path;
 }
 
@@ -150,9 +150,9 @@ TEST(Bag2Db3, StandardImuDecodesToKnownValuesOnTheHeaderClock) {
     EXPECT_NEAR(s.rate_hz, 50.0, 1e-6);
     for (int i = 0; i < 20; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        EXPECT_NEAR(col(s, "gyro_x").at(k), gyro_of(i), kExact);
-        EXPECT_NEAR(col(s, "gyro_y").at(k), 0.5, kExact);
-        EXPECT_NEAR(col(s, "accel_z").at(k), -9.81 + 0.001 * i, kExact);
+        EXPECT_NEAR(col(s, "gyro_x").at(k), db3_gyro_of(i), kDb3Exact);
+        EXPECT_NEAR(col(s, "gyro_y").at(k), 0.5, kDb3Exact);
+        EXPECT_NEAR(col(s, "accel_z").at(k), -9.81 + 0.001 * i, kDb3Exact);
         EXPECT_NEAR(s.time_s[k], 0.02 * i, 1e-9);
     }
 }
@@ -163,12 +163,12 @@ TEST(Bag2Db3, GaussMagneticFieldIsConvertedToTesla) {
     const auto r = load_bag2(make_bag("mag"), o);
     ASSERT_EQ(r.status, Status::Ok) << r.error;
     ASSERT_EQ(r.session.size(), 20u);
-    EXPECT_NEAR(col(r.session, "mag_x").at(0), 0.3 * kGaussToT, 1e-18);
-    EXPECT_NEAR(col(r.session, "mag_z").at(19), (0.45 + 0.019) * kGaussToT, 1e-18);
+    EXPECT_NEAR(col(r.session, "mag_x").at(0), 0.3 * kDb3GaussToT, 1e-18);
+    EXPECT_NEAR(col(r.session, "mag_z").at(19), (0.45 + 0.019) * kDb3GaussToT, 1e-18);
     o.mag_unit = imuwb::bag2::MagUnit::Tesla;  // forced: left as stored
     const auto t = load_bag2(make_bag("mag_t"), o);
     ASSERT_EQ(t.status, Status::Ok) << t.error;
-    EXPECT_NEAR(col(t.session, "mag_x").at(0), 0.3, kExact);
+    EXPECT_NEAR(col(t.session, "mag_x").at(0), 0.3, kDb3Exact);
 }
 
 TEST(Bag2Db3, CustomTypeWithRawLineUsesTheLineAndRejectsFrozenStamps) {
@@ -183,10 +183,10 @@ TEST(Bag2Db3, CustomTypeWithRawLineUsesTheLineAndRejectsFrozenStamps) {
     for (const auto& w : s.report.warnings)
         why = why || w.find("frozen") != std::string::npos;
     EXPECT_TRUE(why);
-    EXPECT_NEAR(col(s, "accel_x").at(7), 0.007, kTextParse);
-    EXPECT_NEAR(col(s, "gyro_z").at(7), 0.000307, kTextParse);
-    EXPECT_NEAR(col(s, "mag_z").at(7), 0.4 * kGaussToT, kTextParse);
-    EXPECT_NEAR(col(s, "pitch").at(7), 1.0 * M_PI / 180.0, kTextParse);
+    EXPECT_NEAR(col(s, "accel_x").at(7), 0.007, kDb3TextParse);
+    EXPECT_NEAR(col(s, "gyro_z").at(7), 0.000307, kDb3TextParse);
+    EXPECT_NEAR(col(s, "mag_z").at(7), 0.4 * kDb3GaussToT, kDb3TextParse);
+    EXPECT_NEAR(col(s, "pitch").at(7), 1.0 * M_PI / 180.0, kDb3TextParse);
     EXPECT_NEAR(s.time_s[19], 19 * 0.02, 1e-9);
 }
 
@@ -202,7 +202,7 @@ TEST(Bag2Db3, CorruptPayloadsAreCountedAndNamedByRow) {
             c.imu(10, static_cast<std::uint32_t>(i * 1000), q, g, a);
             auto b = c.finish();
             if (i == 3) b.resize(60);  // truncated payload
-            w.message(1, kT0 + i, b);
+            w.message(1, kDb3T0 + i, b);
         }
     }
     const auto r = load_bag2(path);

@@ -19,6 +19,9 @@ foreach(src ${bench_srcs})
   add_executable(${stem} ${src})
   target_link_libraries(${stem} PRIVATE imuwb_${area} ${extra} benchmark::benchmark
                                         benchmark::benchmark_main imuwb_warnings)
+  # The core's precompiled header (standard library, Eigen, nlohmann_json) and its flag set.
+  target_compile_options(${stem} PRIVATE -fPIC)
+  imuwb_use_pch(${stem} core)
   add_test(NAME bench_lists.${target_name} COMMAND ${stem} --benchmark_list_tests)
   set_tests_properties(bench_lists.${target_name} PROPERTIES LABELS bench TIMEOUT 60)
 endforeach()

@@ -1,17 +1,7 @@
-# Calibration outputs (Kalibr, OpenVINS, VINS-Fusion, JSON) from an analysis.
+# Calibration outputs (Kalibr, OpenVINS, VINS-Fusion, JSON) from an analysis, the magnetometer
+# fits, and `imuwb calibrate`: one executable, compiled in unity batches.
 imuwb_add_test(NAME test_calib
-  SOURCES test_calib.cpp
-  LIBS imuwb_calib
+  SOURCES test_calib.cpp test_magnetometer.cpp test_calib_cli.cpp
+  LIBS imuwb_cli imuwb_calib imuwb_io
   LABEL calib
   TIMEOUT 300)
-# `imuwb export` in-process.
-imuwb_add_test(NAME test_calib_cli
-  SOURCES test_calib_cli.cpp
-  LIBS imuwb_cli
-  LABEL calib
-  TIMEOUT 300)
-# Magnetometer hard and soft iron: a published known answer, synthetic and shared drives.
-imuwb_add_test(NAME test_calib_magnetometer
-  SOURCES test_magnetometer.cpp
-  LIBS imuwb_calib imuwb_io
-  LABEL calib)

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (preset "fuzz", clang-14) and runs each for FUZZ_SECONDS
-# (default 30) on a corpus made of its committed seeds plus the files in ../shared/data.
+# Builds the libFuzzer targets (preset FUZZ_PRESET: "fuzz" by default, the fuzzers alone; CI uses
+# "asan", whose clang-14 tree already holds them beside the sanitized test suite) and runs each
+# for FUZZ_SECONDS (default 30) on a corpus made of its committed seeds plus the files in
+# ../shared/data.
 # A crash, leak, hang (-timeout), out-of-memory (-rss_limit_mb) or sanitizer report fails the
-# script and leaves the reproducer in build/fuzz/. There is no exception (see ASAN_OPTIONS below).
+# script and leaves the reproducer in build/<preset>/. There is no exception (see ASAN_OPTIONS below).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds="${FUZZ_SECONDS:-30}"
@@ -10,10 +12,12 @@ seconds="${FUZZ_SECONDS:-30}"
 # result can be reproduced (a slower machine runs a prefix of it). FUZZ_SEED=0 lets libFuzzer
 # pick one; long exploratory runs should use other seeds.
 seed="${FUZZ_SEED:-1}"
-cmake --preset fuzz >/dev/null
+preset="${FUZZ_PRESET:-fuzz}"
+build="build/$preset"
+cmake --preset "$preset" >/dev/null
 targets=$(cd tests/fuzz && ls fuzz_*.cpp 2>/dev/null | sed 's/\.cpp$//')
 [ -n "$targets" ] || { echo "no fuzz targets"; exit 1; }
-cmake --build --preset fuzz --target $targets
+cmake --build --preset "$preset" --target $targets
 shared="$(cd .. && pwd)/shared/data"
 if [ ! -d "$shared" ] && [ "${CI:-}" = true ]; then
   echo "run-fuzzers: $shared is missing (required under CI for the seed corpus)"; exit 1
@@ -33,7 +37,7 @@ export ASAN_OPTIONS="allocator_may_return_null=1:max_allocation_size_mb=256:quar
 failures=0
 for t in $targets; do
   name=${t#fuzz_}
-  work="build/fuzz/corpus/$name"
+  work="$build/corpus/$name"
   rm -rf "$work" && mkdir -p "$work"
   [ -d "tests/fuzz/corpus/$name" ] && cp -r "tests/fuzz/corpus/$name/." "$work/"
   if [ -d "$shared" ]; then
@@ -45,22 +49,22 @@ for t in $targets; do
   fi
   echo "--- $t: ${seconds}s on $(ls "$work" | wc -l) seeds"
   set +e
-  (cd build/fuzz && "./tests/fuzz/$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
+  (cd "$build" && "./tests/fuzz/$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
       -malloc_limit_mb=512 -timeout=20 -seed="$seed" -print_final_stats=1 "corpus/$name" \
       > "corpus/$name.log" 2>&1)
   rc=$?
   set -e
-  tail -n 12 "build/fuzz/corpus/$name.log"
+  tail -n 12 "$build/corpus/$name.log"
   case $rc in
     0) ;;
     71)
-      echo "FAILED: $t ran out of memory (exit 71); reproducer in build/fuzz/"
+      echo "FAILED: $t ran out of memory (exit 71); reproducer in $build/"
       failures=$((failures + 1)) ;;
     70)
-      echo "FAILED: $t hit a timeout (exit 70); reproducer in build/fuzz/"
+      echo "FAILED: $t hit a timeout (exit 70); reproducer in $build/"
       failures=$((failures + 1)) ;;
     *)
-      echo "FAILED: $t found a crash, leak or sanitizer error (exit $rc); reproducer in build/fuzz/"
+      echo "FAILED: $t found a crash, leak or sanitizer error (exit $rc); reproducer in $build/"
       failures=$((failures + 1)) ;;
   esac
 done

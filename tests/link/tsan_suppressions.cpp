@@ -5,7 +5,9 @@
 // thread and deleted by Qt in the other as a race on the heap. Only intercepted calls made from
 // inside those two libraries are suppressed; the link's own hand-offs (Mailbox and Outbox in
 // both directions, SpscRing, the abort flag) are std::mutex and std::atomic, which TSan checks.
-#if defined(__SANITIZE_THREAD__)
+#include "sanitizers.hpp"
+
+#if defined(IMUWB_UNDER_TSAN)
 extern "C" const char* __tsan_default_suppressions();
 extern "C" const char* __tsan_default_suppressions() {
     return "called_from_lib:libglib-2.0.so.0\n"

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "imuwb/matlab/mat_file.hpp"
+#include "sanitizers.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -48,7 +49,7 @@ TEST(MatHostile, StructFieldDimsLargerThanTheFileAreRefusedBeforeTheDataIsCopied
     EXPECT_NE(what.find(file.string()), std::string::npos) << what;
     EXPECT_NE(what.find("variable log"), std::string::npos) << what;
     EXPECT_NE(what.find("too large for this file"), std::string::npos) << what;
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(IMUWB_UNDER_ASAN)
     // Under AddressSanitizer the shadow of matio's untouched 8 GiB reservation is written
     // (1 GiB resident), so resident memory says nothing here; the release build checks it.
     (void)before;

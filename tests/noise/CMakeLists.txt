@@ -1,11 +1,7 @@
-# noise: units, noise parameters (slope method + NNLS fit), datasheets.
-imuwb_add_test(NAME test_noise_units SOURCES test_units.cpp LIBS imuwb_noise LABEL noise)
-imuwb_add_test(NAME test_noise_params SOURCES test_fit_exact.cpp test_synthetic.cpp
-               LIBS imuwb_noise LABEL noise)
-imuwb_add_test(NAME test_noise_datasheet SOURCES test_datasheet.cpp LIBS imuwb_noise LABEL noise)
-# End to end through analysis::compute_allan (the "allan" engineer's implementation).
-imuwb_add_test(NAME test_noise_allan_e2e SOURCES test_allan_e2e.cpp LIBS imuwb_noise LABEL noise)
-# Known-truth records through the product's Allan path: exactly their own terms, all of them
-# lower asymptotes of the curve.
-imuwb_add_test(NAME test_noise_known_truth SOURCES test_known_truth.cpp LIBS imuwb_noise
-               LABEL noise TIMEOUT 300)
+# The noise terms (imuwb_noise): one executable, compiled in unity batches.
+imuwb_add_test(NAME test_noise
+  SOURCES test_units.cpp test_fit_exact.cpp test_synthetic.cpp test_datasheet.cpp
+          test_allan_e2e.cpp test_known_truth.cpp
+  LIBS imuwb_noise
+  LABEL noise
+  TIMEOUT 300)

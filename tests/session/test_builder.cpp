@@ -5,18 +5,10 @@
 
 #include <stdexcept>
 #include "imuwb/session/builder.hpp"
-
-namespace {
-// The channel `n` of `s`; throws (failing the test) when it is missing.
-[[maybe_unused]] const imuwb::session::Channel& ch(const imuwb::session::Session& s,
-                                                   std::string_view n) {
-    const imuwb::session::Channel* c = s.find(n);
-    if (!c) throw std::runtime_error("no channel " + std::string(n));
-    return *c;
-}
-}  // namespace
+#include "session_test_util.hpp"
 
 using imuwb::protocol::Sample;
+using imuwb::test::ch;
 namespace field = imuwb::protocol::field;
 using namespace imuwb::session;
 

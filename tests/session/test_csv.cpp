@@ -10,18 +10,10 @@
 #include "imuwb/session/builder.hpp"
 #include "imuwb/session/csv.hpp"
 #include "imuwb/session/raw.hpp"
+#include "session_test_util.hpp"
 #include "test_data.hpp"
 
-namespace {
-// The channel `n` of `s`; throws (failing the test) when it is missing.
-[[maybe_unused]] const imuwb::session::Channel& ch(const imuwb::session::Session& s,
-                                                   std::string_view n) {
-    const imuwb::session::Channel* c = s.find(n);
-    if (!c) throw std::runtime_error("no channel " + std::string(n));
-    return *c;
-}
-}  // namespace
-
+using imuwb::test::ch;
 using namespace imuwb::session;
 
 TEST(CsvImport, SharedCsvExportUsesTheRawColumn) {

@@ -10,24 +10,16 @@
 #include "imuwb/session/reader.hpp"
 #include "imuwb/session/recording_name.hpp"
 #include "imuwb/session/writer.hpp"
+#include "session_test_util.hpp"
 #include "test_data.hpp"
 
-namespace {
-// The channel `n` of `s`; throws (failing the test) when it is missing.
-[[maybe_unused]] const imuwb::session::Channel& ch(const imuwb::session::Session& s,
-                                                   std::string_view n) {
-    const imuwb::session::Channel* c = s.find(n);
-    if (!c) throw std::runtime_error("no channel " + std::string(n));
-    return *c;
-}
-}  // namespace
-
+using imuwb::test::ch;
 using namespace imuwb::session;
 namespace fmt = imuwb::session::format;
 
 namespace {
 // A verified real line (vectornav-protocol.md section 1.2, checksum OK).
-const std::string kLine =
+const std::string kVerifiedYmrLine =
     "$VNYMR,+100.949,-007.330,+000.715,-00.0049,-00.2449,+00.5397,-01.258,-00.100,-09.701,-00."
     "000018,+00."
     "001122,-00.000551*69";
@@ -50,23 +42,21 @@ bool has_warning(const LoadReport& r, const std::string& needle) {
 
 TEST(SessionFormat, LineRecordForPrintableCrLf) {
     std::string out;
-    fmt::append_received(out, 123, kLine + "\r\n");
-    EXPECT_EQ(out, "123\t" + kLine + "\n");
+    fmt::append_received(out, 123, kVerifiedYmrLine + "\r\n");
+    EXPECT_EQ(out, "123\t" + kVerifiedYmrLine + "\n");
     fmt::Record r;
     std::string err;
     ASSERT_TRUE(fmt::parse_record(std::string_view(out).substr(0, out.size() - 1), r, err)) << err;
     EXPECT_EQ(r.kind, fmt::RecordKind::Line);
     EXPECT_EQ(r.time_ns, 123);
-    EXPECT_EQ(fmt::received_bytes(r), kLine + "\r\n");
+    EXPECT_EQ(fmt::received_bytes(r), kVerifiedYmrLine + "\r\n");
 }
 
 TEST(SessionFormat, BytesRecordKeepsEverythingExactly) {
-    const std::string odd[] = {kLine + "\n",
-                               std::string("\xFA\x01\x28\x01\x00\xff", 6),
-                               "!looks like hex\r\n",
-                               "~marker-like\r\n",
-                               std::string("$VN\0\x7f\r\n", 7),
-                               ""};
+    const std::string odd[] = {
+        kVerifiedYmrLine + "\n",         std::string("\xFA\x01\x28\x01\x00\xff", 6),
+        "!looks like hex\r\n",           "~marker-like\r\n",
+        std::string("$VN\0\x7f\r\n", 7), ""};
     for (const auto& bytes : odd) {
         std::string out;
         fmt::append_received(out, -5, bytes);
@@ -106,7 +96,7 @@ TEST(SessionWriterReader, RoundTripKeepsEveryLineAndMetadata) {
         SessionWriter w;
         w.open(path, info);
         for (int i = 0; i < n; ++i)
-            w.write_line(1'000'000'000LL + i * 25'000'000LL, kLine);
+            w.write_line(1'000'000'000LL + i * 25'000'000LL, kVerifiedYmrLine);
         w.write_received(1'000'000'000LL + n * 25'000'000LL, std::string("\xFA\x00garbage", 9));
         w.write_marker(1'000'000'000LL + n * 25'000'000LL, "GAP", {{"reason", "reconnect"}});
         w.close();
@@ -147,7 +137,7 @@ TEST(SessionWriterReader, RoundTripKeepsEveryLineAndMetadata) {
     ASSERT_EQ(rr.status, imuwb::Status::Ok);
     std::string expect;
     for (int i = 0; i < n; ++i)
-        expect += kLine + "\r\n";
+        expect += kVerifiedYmrLine + "\r\n";
     expect += std::string("\xFA\x00garbage", 9);
     EXPECT_EQ(all, expect);
 }
@@ -155,7 +145,8 @@ TEST(SessionWriterReader, RoundTripKeepsEveryLineAndMetadata) {
 TEST(SessionWriterReader, MissingTrailerMeansNotClosedCleanly) {
     const auto dir = imuwb::test::scratch_dir("session_unclosed");
     const auto path = dir / "b.imuwb";
-    write_text(path, header() + "1000\t" + kLine + "\n2000\t" + kLine + "\n3000\t$VNYMR,+100");
+    write_text(path, header() + "1000\t" + kVerifiedYmrLine + "\n2000\t" + kVerifiedYmrLine +
+                         "\n3000\t$VNYMR,+100");
     LoadResult r = load_session(path);
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_FALSE(r.session.report.closed_cleanly);
@@ -192,10 +183,10 @@ TEST(SessionWriterReader, HostileFilesGiveClearErrors) {
 TEST(SessionWriterReader, BadRecordsAreSkippedNamedAndCounted) {
     const auto dir = imuwb::test::scratch_dir("session_badrecords");
     const auto p = dir / "c.imuwb";
-    std::string bad_checksum = kLine;
+    std::string bad_checksum = kVerifiedYmrLine;
     bad_checksum.back() = '0';
-    write_text(p, header() + "1000\t" + kLine + "\nnonsense\n2000\t!0g\n3000\t" + bad_checksum +
-                      "\n4000\t" + kLine + "\n#END {\"lines\":5}\n");
+    write_text(p, header() + "1000\t" + kVerifiedYmrLine + "\nnonsense\n2000\t!0g\n3000\t" +
+                      bad_checksum + "\n4000\t" + kVerifiedYmrLine + "\n#END {\"lines\":5}\n");
     LoadResult r = load_session(p);
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_EQ(r.session.size(), 2u);
@@ -213,7 +204,7 @@ TEST(SessionWriterReader, ProgressAndCancel) {
         SessionWriter w;
         w.open(p, {});
         for (int i = 0; i < 100; ++i)
-            w.write_line(i, kLine);
+            w.write_line(i, kVerifiedYmrLine);
     }
     int calls = 0;
     LoadResult r = load_session(p, [&](double f) {
@@ -231,12 +222,12 @@ TEST(SessionWriter, FlushesWithinTwoHundredMilliseconds) {
     const auto p = dir / "e.imuwb";
     SessionWriter w;
     w.open(p, {});
-    w.write_line(1, kLine);
+    w.write_line(1, kVerifiedYmrLine);
     const auto before = std::filesystem::file_size(p);
     std::this_thread::sleep_for(
         std::chrono::milliseconds(450));  // 200 ms promise + scheduling slack
     const auto after = std::filesystem::file_size(p);
-    EXPECT_EQ(after - before, std::string("1\t").size() + kLine.size() + 1);
+    EXPECT_EQ(after - before, std::string("1\t").size() + kVerifiedYmrLine.size() + 1);
     w.close();
 }
 
@@ -257,7 +248,7 @@ TEST(SessionWriter, NeverReplacesAnExistingRecordingUnlessAsked) {
         SessionWriter w;
         w.open(p, {});
         for (int i = 0; i < 50; ++i)
-            w.write_line(i, kLine);
+            w.write_line(i, kVerifiedYmrLine);
     }
     const std::string before = imuwb::test::read_file(p);
     SessionWriter again;
@@ -274,7 +265,7 @@ TEST(SessionWriter, NeverReplacesAnExistingRecordingUnlessAsked) {
     WriterOptions replace;
     replace.replace_existing = true;
     again.open(p, {}, replace);
-    again.write_line(1, kLine);
+    again.write_line(1, kVerifiedYmrLine);
     again.close();
     const LoadResult r = load_session(p);
     ASSERT_EQ(r.status, imuwb::Status::Ok) << r.message;

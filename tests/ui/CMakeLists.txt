@@ -5,32 +5,13 @@
 # chain). These tests therefore run in the release and ASan builds (label ui) and not under TSan;
 # the threads they exercise (the link, the pipeline, the writer) have TSan-checked tests of their
 # own.
+# One executable for the area (CTest still runs each test in its own process): its sources are
+# compiled in unity batches, so Qt, GoogleTest and the UI headers are parsed once per batch.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
-imuwb_add_test(NAME test_ui_smoke QT
-  SOURCES test_main_window.cpp
-  LIBS imuwb_ui Qt6::Test
-  LABEL ui)
-target_include_directories(test_ui_smoke PRIVATE ${CMAKE_SOURCE_DIR}/ui/src)
-
-imuwb_add_test(NAME test_ui_desktop QT
-  SOURCES test_ui_desktop.cpp
-  LIBS imuwb_ui Qt6::Test
+imuwb_add_test(NAME test_ui QT
+  SOURCES test_main_window.cpp test_ui_desktop.cpp test_ui_units.cpp test_ui_sessions.cpp
+          test_ui_exports.cpp test_ui_live.cpp test_ui_screenshots.cpp test_ui_input.cpp
+  LIBS imuwb_ui imuwb_cli Qt6::Test
   LABEL ui
-  TIMEOUT 120)
-target_include_directories(test_ui_desktop PRIVATE ${CMAKE_SOURCE_DIR}/ui/src)
-
-imuwb_add_test(NAME test_ui_units QT
-  SOURCES test_ui_units.cpp
-  LIBS imuwb_ui Qt6::Test
-  LABEL ui)
-target_include_directories(test_ui_units PRIVATE ${CMAKE_SOURCE_DIR}/ui/src)
-
-foreach(t sessions exports live screenshots input)
-  imuwb_add_test(NAME test_ui_${t} QT
-    SOURCES test_ui_${t}.cpp
-    LIBS imuwb_ui imuwb_cli Qt6::Test
-    LABEL ui
-    TIMEOUT 180)
-  target_include_directories(test_ui_${t} PRIVATE ${CMAKE_SOURCE_DIR}/ui/src
-                                                  ${CMAKE_SOURCE_DIR}/tests/support)
-endforeach()
+  TIMEOUT 180)
+target_include_directories(test_ui PRIVATE ${CMAKE_SOURCE_DIR}/ui/src ${CMAKE_SOURCE_DIR}/tests/support)

@@ -27,16 +27,18 @@ std::string fmt(double v, int digits = 4) {
 }
 
 // Symmetric square root of a symmetric positive-definite matrix; false when not positive.
-template <int N>
-bool sqrtm_spd(const Eigen::Matrix<double, N, N>& a, Eigen::Matrix<double, N, N>& out,
-               double& ratio) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(a);
+// Dynamic sizes throughout this file: each Eigen decomposition is instantiated once (a fixed-size
+// EigenSolver per dimension cost over a minute of compile time).
+bool sqrtm_spd(const Eigen::MatrixXd& a, Eigen::MatrixXd& out, double& ratio) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(a);
     if (es.info() != Eigen::Success) return false;
-    const auto ev = es.eigenvalues();
-    if (!(ev.minCoeff() > 0)) return false;
+    const Eigen::VectorXd ev = es.eigenvalues();  // ascending (SelfAdjointEigenSolver)
+    if (ev.size() == 0 || ev.data() == nullptr) return false;
+    const double lo = ev.data()[0], hi = ev.data()[ev.size() - 1];
+    if (!(lo > 0)) return false;
     out = es.eigenvectors() * ev.cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
     // Semi-axes go as 1/sqrt(eigenvalue).
-    ratio = std::sqrt(ev.minCoeff() / ev.maxCoeff());
+    ratio = std::sqrt(lo / hi);
     return true;
 }
 
@@ -83,9 +85,10 @@ bool li_griffiths(const std::vector<Eigen::Vector3d>& pts, Eigen::Matrix3d& M, E
     const Eigen::MatrixXd S = D.transpose() * D;
     const Eigen::MatrixXd S11 = S.topLeftCorner(6, 6), S12 = S.topRightCorner(6, 4),
                           S22 = S.bottomRightCorner(4, 4);
-    Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
-    C.topLeftCorner(3, 3) << -1, 1, 1, 1, -1, 1, 1, 1, -1;
-    C.bottomRightCorner(3, 3) = -4.0 * Eigen::Matrix3d::Identity();
+    // The constraint C = diag([[-1,1,1],[1,-1,1],[1,1,-1]], -4 I); its inverse in closed form.
+    Eigen::MatrixXd Cinv = Eigen::MatrixXd::Zero(6, 6);
+    Cinv.topLeftCorner(3, 3) << 0, 0.5, 0.5, 0.5, 0, 0.5, 0.5, 0.5, 0;
+    Cinv.bottomRightCorner(3, 3) = -0.25 * Eigen::Matrix3d::Identity();
     const Eigen::FullPivLU<Eigen::MatrixXd> s22(S22);
     if (!s22.isInvertible()) {
         why =
@@ -93,7 +96,7 @@ bool li_griffiths(const std::vector<Eigen::Vector3d>& pts, Eigen::Matrix3d& M, E
             "--planar for yaw-only data)";
         return false;
     }
-    const Eigen::MatrixXd E = C.inverse() * (S11 - S12 * s22.solve(S12.transpose()));
+    const Eigen::MatrixXd E = Cinv * (S11 - S12 * s22.solve(S12.transpose()));
     Eigen::EigenSolver<Eigen::MatrixXd> es(E);
     if (es.info() != Eigen::Success) {
         why = "the eigenproblem of the fit did not converge";
@@ -140,18 +143,18 @@ bool halir_flusser(const std::vector<Eigen::Vector3d>& pts, Eigen::Matrix2d& Q,
     }
     const Eigen::Matrix3d S1 = D1.transpose() * D1, S2 = D1.transpose() * D2,
                           S3 = D2.transpose() * D2;
-    const Eigen::FullPivLU<Eigen::Matrix3d> s3(S3);
+    const Eigen::FullPivLU<Eigen::MatrixXd> s3(Eigen::MatrixXd{S3});
     if (!s3.isInvertible()) {
         why = "the samples lie on a line: turn the unit through full circles";
         return false;
     }
-    const Eigen::Matrix3d T = -s3.solve(S2.transpose());
+    const Eigen::Matrix3d T = -s3.solve(Eigen::MatrixXd{S2.transpose()});
     const Eigen::Matrix3d Mr = S1 + S2 * T;
     Eigen::Matrix3d M;  // C1^-1 Mr, C1 = [[0,0,2],[0,-1,0],[2,0,0]]
     M.row(0) = Mr.row(2) / 2.0;
     M.row(1) = -Mr.row(1);
     M.row(2) = Mr.row(0) / 2.0;
-    Eigen::EigenSolver<Eigen::Matrix3d> es(M);
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd{M});
     if (es.info() != Eigen::Success) {
         why = "the eigenproblem of the fit did not converge";
         return false;
@@ -252,9 +255,9 @@ MagCalibration fit_magnetometer(std::span<const Eigen::Vector3d> m, const MagFit
         Eigen::Vector3d n;
         double d = 0;
         if (!li_griffiths(pts, M, n, d, why)) return fail(r, why);
-        Eigen::Matrix3d root;
+        Eigen::MatrixXd root;
         double ratio = 0;
-        if (!sqrtm_spd<3>(M, root, ratio))
+        if (!sqrtm_spd(M, root, ratio))
             return fail(r,
                         "the fit is not an ellipsoid (its quadratic part is not positive "
                         "definite): rotate the unit in more directions");
@@ -277,10 +280,11 @@ MagCalibration fit_magnetometer(std::span<const Eigen::Vector3d> m, const MagFit
         Eigen::Vector2d centre;
         double rhs = 0;
         if (!halir_flusser(pts, Q, centre, rhs, why)) return fail(r, why);
-        Eigen::Matrix2d root;
+        Eigen::MatrixXd rootx;
         double ratio = 0;
-        if (!(rhs > 0) || !sqrtm_spd<2>(Eigen::Matrix2d(Q / rhs), root, ratio))
+        if (!(rhs > 0) || !sqrtm_spd(Eigen::MatrixXd{Q / rhs}, rootx, ratio))
             return fail(r, "the fit is not an ellipse: drive full circles");
+        const Eigen::Matrix2d root = rootx;
         r.offset = Eigen::Vector3d(centre.x(), centre.y(), 0.0);
         r.axis_ratio = ratio;
         const double radius = std::sqrt(1.0 / std::abs(root.determinant()));
