@@ -11,7 +11,7 @@ target_compile_definitions(imuwb_test_support PUBLIC
 
 if(IMUWB_PCH)
   imuwb_pch_owner(imuwb_pch_test HEADERS ${IMUWB_PCH_CORE} <gtest/gtest.h> LIBS imuwb_common GTest::gtest
-                  OPTIONS -fPIC)
+                  OPTIONS -fPIC ${IMUWB_TEST_OPT})
 endif()
 
 foreach(area protocol analysis noise session bag1 bag2 matlab io pipeline sim link calib render

@@ -34,11 +34,24 @@ export LSAN_OPTIONS="suppressions=$(pwd)/tests/fuzz/lsan.supp${LSAN_OPTIONS:+:$L
 # A smaller quarantine keeps freed memory from counting against -rss_limit_mb.
 export ASAN_OPTIONS="allocator_may_return_null=1:max_allocation_size_mb=256:quarantine_size_mb=64${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 
-failures=0
+# The targets run FUZZ_JOBS at a time (default: one per core); each one is single-threaded, so two
+# on two cores give each its full time in half the wall time.
+jobs="${FUZZ_JOBS:-$(nproc)}"
+run_one() {  # target name: runs it, leaves its exit status in corpus/<name>.rc
+  local t=$1 name=${1#fuzz_} rc
+  set +e
+  (cd "$build" && "./tests/fuzz/$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
+      -malloc_limit_mb=512 -timeout=20 -seed="$seed" -print_final_stats=1 "corpus/$name" \
+      > "corpus/$name.log" 2>&1)
+  rc=$?
+  set -e
+  echo "$rc" > "$build/corpus/$name.rc"
+}
+
 for t in $targets; do
   name=${t#fuzz_}
   work="$build/corpus/$name"
-  rm -rf "$work" && mkdir -p "$work"
+  rm -rf "$work" "$work.rc" && mkdir -p "$work"
   [ -d "tests/fuzz/corpus/$name" ] && cp -r "tests/fuzz/corpus/$name/." "$work/"
   if [ -d "$shared" ]; then
     # Seeds from the shared recordings: the first 16 KiB of each file, in 4 KiB pieces so that
@@ -47,14 +60,26 @@ for t in $targets; do
       head -c 16384 "$f" | split -b 4096 -a 2 -d - "$work/$(basename "$f")." 2>/dev/null || true
     done
   fi
-  echo "--- $t: ${seconds}s on $(ls "$work" | wc -l) seeds"
-  set +e
-  (cd "$build" && "./tests/fuzz/$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
-      -malloc_limit_mb=512 -timeout=20 -seed="$seed" -print_final_stats=1 "corpus/$name" \
-      > "corpus/$name.log" 2>&1)
-  rc=$?
-  set -e
-  tail -n 12 "$build/corpus/$name.log"
+done
+echo "fuzzing $(wc -w <<<"$targets") targets for ${seconds}s each, $jobs at a time"
+running=0
+for t in $targets; do
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  run_one "$t" &
+  running=$((running + 1))
+done
+wait || true
+
+failures=0
+for t in $targets; do
+  name=${t#fuzz_}
+  work="$build/corpus/$name"
+  rc=$(cat "$work.rc" 2>/dev/null || echo "no exit status")
+  echo "--- $t: ${seconds}s, exit $rc, corpus now $(ls "$work" | wc -l) files"
+  tail -n 12 "$work.log"
   case $rc in
     0) ;;
     71)
