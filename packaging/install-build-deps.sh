@@ -8,7 +8,8 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 packages=(
   # toolchain
-  build-essential cmake ninja-build git pkg-config clang-14 libclang-rt-14-dev clang-format
+  # (llvm-14, lld-14: the llvm-ar/-ranlib and ld.lld that CMake finds for the clang-14 trees)
+  build-essential cmake ninja-build git pkg-config clang-14 libclang-rt-14-dev llvm-14 lld-14 clang-format
   # core
   libeigen3-dev nlohmann-json3-dev
   # tests and benchmarks
