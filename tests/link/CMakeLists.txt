@@ -6,10 +6,12 @@
 imuwb_add_test(NAME test_link QT
   SOURCES test_ring.cpp test_port_errors.cpp test_link_sim.cpp test_link_pty.cpp
           test_link_faults.cpp test_link_protocol_control.cpp test_link_stream_only.cpp
-          test_link_kill.cpp tsan_suppressions.cpp
+          test_link_kill.cpp test_serial_transport.cpp tsan_suppressions.cpp
   LIBS imuwb_link imuwb_sim
   LABEL threads
   TIMEOUT 120)
+# test_serial_transport drives the private transport (core/src/link/transport.hpp) directly.
+target_include_directories(test_link PRIVATE ${PROJECT_SOURCE_DIR}/core/src/link)
 if(TARGET imuwb)
   add_dependencies(test_link imuwb)
 endif()

@@ -1,4 +1,5 @@
 // Transport over a real serial port (or a pseudo-terminal) with QSerialPort.
+#include <poll.h>
 #include <QFileInfo>
 #include <QSerialPort>
 
@@ -83,14 +84,29 @@ class SerialTransport final : public Transport {
             port_.clearError();
             return;
         }
-        const bool fatal = e == QSerialPort::ResourceError || e == QSerialPort::ReadError ||
-                           e == QSerialPort::WriteError || e == QSerialPort::DeviceNotFoundError ||
-                           e == QSerialPort::PermissionError;
+        const bool fatal = e == QSerialPort::ResourceError || e == QSerialPort::WriteError ||
+                           e == QSerialPort::DeviceNotFoundError ||
+                           e == QSerialPort::PermissionError ||
+                           (e == QSerialPort::ReadError && hungUp());
         const QString why = port_.errorString();
         port_.clearError();
         if (!fatal) return;
         failed_ = true;
         emit failed(why);
+    }
+
+    // Qt 6.4 reports a read that returns no bytes as a ReadError, with whatever errno was left
+    // ("Inappropriate ioctl for device"). A port in raw mode (VMIN = VTIME = 0) returns no bytes
+    // whenever the read notifier fires after the bytes were already taken, as when a command
+    // drained the port in the same event-loop pass: the port is fine. It is gone when the
+    // terminal hung up (unplug, pseudo-terminal master closed), failed, or its node vanished.
+    bool hungUp() {
+        pollfd p{static_cast<int>(port_.handle()), POLLIN, 0};
+        if (p.fd < 0) return true;
+        if (::poll(&p, 1, 0) < 0) return true;
+        const QString node =
+            port_name_.startsWith('/') ? port_name_ : QStringLiteral("/dev/") + port_name_;
+        return (p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0 || !QFileInfo::exists(node);
     }
 
     QString port_name_;
