@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package IMU Workbench needs to build, test, fuzz and package.
-# Run as root (or through sudo). Safe to run again.
+# Run it as yourself or as root: as a user it asks sudo for root. Safe to run again.
 set -euo pipefail
 if [ "$(id -u)" -ne 0 ]; then
+  if ! command -v sudo >/dev/null 2>&1; then
+    echo "install-build-deps.sh: needs root to install Debian packages, and sudo is not" \
+      "installed. Run it as root: su -c '$0'" >&2
+    exit 1
+  fi
   exec sudo "$0" "$@"
 fi
 export DEBIAN_FRONTEND=noninteractive
