@@ -98,12 +98,20 @@ int describe_session(const std::string& path, double rate, const Args& args, Io&
     io::OpenOptions opt;
     opt.rate_hz = rate;
     opt.topic = args.value_or("topic", "");
-    const auto r = io::open_session(path, opt);
-    const auto& sess = r.session;
+    auto r = io::open_session(path, opt);
+    auto& sess = r.session;
     bool imu = false;
     for (const auto& c : sess.channels)
         imu = imu || c.quantity != session::Quantity::Other;
-    if (!r.ok() || !imu) {
+    // A table of numbers whose columns have no IMU names (a bare column of gyro samples, as
+    // allantools reads) is still described, with what to tell the analysis commands.
+    const bool bare_table = r.ok() && !imu && !sess.channels.empty() &&
+                            sess.report.loader == "csv" && sess.report.lines_good > 0;
+    if (bare_table)
+        sess.report.warnings.push_back(
+            "no column is named as an IMU channel: tell the analysis commands what they hold, "
+            "e.g. --column col1 --quantity gyro --unit deg/s");
+    if (!r.ok() || (!imu && !bare_table)) {
         if (quiet) return kExitFailure;
         io.err << "imuwb info: " << (r.ok() ? path + ": no IMU channel found" : r.message) << "\n";
         return kExitFailure;

@@ -1,11 +1,54 @@
 // Fuzz target: CSV / numeric text import and the raw VectorNav importer on arbitrary bytes.
+// Differential too: the streaming file loader (blocks, the fast path for rows of plain numbers)
+// must give what the line-by-line reader of the same text gives, to the bit and to the warning;
+// any difference aborts (a finding).
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
 #include "imuwb/session/csv.hpp"
 #include "imuwb/session/raw.hpp"
+
+namespace {
+
+void differ(const char* what) {
+    std::fprintf(stderr, "fuzz_session_csv: the file loader and the text loader differ: %s\n",
+                 what);
+    std::abort();
+}
+
+void compare(const imuwb::session::LoadResult& a, const imuwb::session::LoadResult& b) {
+    if (a.ok() != b.ok()) differ("one loaded, the other did not");
+    if (!a.ok()) {
+        if (a.message != b.message) differ("error messages");
+        return;
+    }
+    const auto& x = a.session;
+    const auto& y = b.session;
+    if (x.size() != y.size() || x.channels.size() != y.channels.size()) differ("sizes");
+    if (x.report.warnings != y.report.warnings) differ("warnings");
+    if (x.report.lines_total != y.report.lines_total || x.report.lines_bad != y.report.lines_bad)
+        differ("line counts");
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (!(x.time_s[i] == y.time_s[i]) && !(std::isnan(x.time_s[i]) && std::isnan(y.time_s[i])))
+            differ("times");
+    for (std::size_t c = 0; c < x.channels.size(); ++c) {
+        if (x.channels[c].name != y.channels[c].name) differ("channel names");
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const double u = x.channels[c].values[i], v = y.channels[c].values[i];
+            if (!(u == v) && !(std::isnan(u) && std::isnan(v))) differ("values");
+        }
+    }
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -13,6 +56,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (r.ok()) {
         std::ostringstream os;
         imuwb::session::write_csv(r.session, os);
+    }
+    // The same bytes as a file (an anonymous one in memory).
+    const int fd = ::memfd_create("fuzz_csv", MFD_CLOEXEC);
+    if (fd >= 0) {
+        if (::write(fd, data, size) == static_cast<ssize_t>(size)) {
+            const std::string path = "/proc/self/fd/" + std::to_string(fd);
+            imuwb::session::CsvOptions one;
+            one.threads = 1;
+            compare(imuwb::session::load_csv_text(text, path, one),
+                    imuwb::session::load_csv(path, one));
+        }
+        ::close(fd);
     }
     imuwb::session::CsvOptions o;
     o.delimiter = ' ';

@@ -1,6 +1,7 @@
 // number.hpp: locale-independent conversion of the device's number spellings.
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <string>
@@ -109,5 +110,57 @@ TEST(ProtocolNumber, OverlongDigitsUseGeneralPath) {
     EXPECT_EQ(p::scan_plain_decimal(t.data(), t.data() + t.size(), w), t.data() + 5);
     EXPECT_EQ(w, -2.25);
     const std::string e = "1e5";
-    EXPECT_EQ(p::scan_plain_decimal(e.data(), e.data() + e.size(), w), nullptr);
+    EXPECT_EQ(p::scan_plain_decimal(e.data(), e.data() + e.size(), w), e.data() + e.size());
+    EXPECT_EQ(w, 1e5);
+    // Beyond 1e+-22 (or an exponent of more than 4 digits, or none) the fast path declines.
+    for (const std::string d : {"1e23", "1.5e-23", "1e00001", "1e", "1e+", "e5"})
+        EXPECT_EQ(p::scan_plain_decimal(d.data(), d.data() + d.size(), w), nullptr) << d;
+    ASSERT_EQ(p::parse_double("1.5e-23", v), p::NumberStatus::Ok);
+    EXPECT_EQ(v, 1.5e-23);
+}
+
+// Exponent spellings (printf's %e, loggers' 1.2E+03): the fast path or the general one, the
+// result is std::from_chars' to the bit, for random digits and exponents on both sides of the
+// fast path's 1e+-22 limit, and for printf's own output of random values of every magnitude.
+TEST(ProtocolNumber, ExponentsMatchFromChars) {
+    std::mt19937_64 rng(777);
+    auto check = [](const std::string& s) {
+        double mine = 0, ref = 0;
+        ASSERT_EQ(p::parse_double(s, mine), p::NumberStatus::Ok) << s;
+        const bool neg = s[0] == '-';
+        const std::string u = s.substr(s[0] == '-' || s[0] == '+' ? 1 : 0);
+        const auto r = std::from_chars(u.data(), u.data() + u.size(), ref);
+        ASSERT_EQ(r.ptr, u.data() + u.size()) << s;
+        if (neg) ref = -ref;
+        ASSERT_EQ(std::memcmp(&mine, &ref, sizeof mine), 0) << s;
+    };
+    int fast = 0;
+    for (int i = 0; i < 20000; ++i) {
+        std::string s;
+        if (rng() % 2) s.push_back('-');
+        const int int_digits = 1 + static_cast<int>(rng() % 6);
+        const int frac_digits = static_cast<int>(rng() % 14);
+        for (int k = 0; k < int_digits; ++k)
+            s.push_back(static_cast<char>('0' + rng() % 10));
+        if (frac_digits > 0) s.push_back('.');
+        for (int k = 0; k < frac_digits; ++k)
+            s.push_back(static_cast<char>('0' + rng() % 10));
+        s.push_back(rng() % 2 ? 'e' : 'E');
+        const int e = static_cast<int>(rng() % 61) - 30;
+        if (e >= 0 && rng() % 2) s.push_back('+');
+        if (e < 0) s.push_back('-');
+        if (rng() % 2 && std::abs(e) < 10) s.push_back('0');
+        s += std::to_string(std::abs(e));
+        check(s);
+        double w = 0;
+        if (p::scan_plain_decimal(s.data(), s.data() + s.size(), w)) ++fast;
+    }
+    EXPECT_GT(fast, 5000) << "the fast path took too few exponent spellings to be tested";
+    std::uniform_real_distribution<double> mant(-10.0, 10.0);
+    for (int i = 0; i < 20000; ++i) {
+        const double x = mant(rng) * std::pow(10.0, static_cast<int>(rng() % 41) - 20);
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.*e", static_cast<int>(rng() % 17), x);
+        check(buf);
+    }
 }

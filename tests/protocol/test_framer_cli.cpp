@@ -55,10 +55,26 @@ TEST(InfoCommand, JsonSummaryOfBothStreams) {
         EXPECT_TRUE(j.contains(key)) << key;
 }
 
-TEST(InfoCommand, NonVectorNavFileFailsNamingTheFile) {
-    const auto dir = imuwb::test::scratch_dir("info_not_vectornav");
+// A table of numbers under names that are no IMU channel's (a bare column of gyro samples, as
+// allantools reads) is described, with how to tell the analysis commands what it holds; it
+// used to be refused as "no VectorNav data", which it never claimed to be.
+TEST(InfoCommand, ABareTableIsDescribedWithHowToAnalyseIt) {
+    const auto dir = imuwb::test::scratch_dir("info_bare_table");
     const auto p = dir / "table.csv";
-    std::ofstream(p) << "a,b,c\n1,2,3\n";
+    std::ofstream(p) << "a,b,c\n1,2,3\n4,5,6\n";
+    const Result r = info({p.string()});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("file: " + p.string()), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("samples: 2"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("channels: a b c"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--quantity gyro"), std::string::npos) << r.out;
+}
+
+// Text that is not a table at all still fails, naming the file and what was expected.
+TEST(InfoCommand, TextThatIsNoTableFailsNamingTheFile) {
+    const auto dir = imuwb::test::scratch_dir("info_not_vectornav");
+    const auto p = dir / "notes.txt";
+    std::ofstream(p) << "meeting notes\nnothing numeric here\n";
     const Result r = info({p.string()});
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find(p.string()), std::string::npos) << r.err;

@@ -1,5 +1,7 @@
 #include "imuwb/session/builder.hpp"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -78,7 +80,7 @@ void SessionBuilder::reserve(std::size_t samples) {
     }
 }
 
-std::size_t SessionBuilder::column(std::string_view name) {
+std::size_t SessionBuilder::column(std::string_view name, bool fill) {
     auto it = index_.find(std::string(name));
     if (it != index_.end()) return it->second;
     Channel c;
@@ -86,13 +88,28 @@ std::size_t SessionBuilder::column(std::string_view name) {
     c.quantity = quantity_of(name);
     auto u = units_.find(c.name);
     c.unit = u != units_.end() ? u->second : default_unit(name, c.quantity);
-    c.values.reserve(std::max(reserve_, time_.capacity()));
-    advise_huge_pages(c.values.data(), c.values.capacity() * sizeof(double));
-    // Earlier rows lack this channel; the current row (already begun) too until set().
-    c.values.assign(time_.size(), kNaN);
+    if (fill) {
+        c.values.reserve(std::max(reserve_, time_.capacity()));
+        advise_huge_pages(c.values.data(), c.values.capacity() * sizeof(double));
+        // Earlier rows lack this channel; the current row (already begun) too until set().
+        c.values.assign(time_.size(), kNaN);
+    }
     channels_.push_back(std::move(c));
     index_.emplace(std::string(name), channels_.size() - 1);
     return channels_.size() - 1;
+}
+
+void SessionBuilder::set_times(std::vector<double>&& time_s) {
+    if (!time_.empty() || !channels_.empty())
+        throw std::logic_error("SessionBuilder::set_times on a builder that holds rows");
+    time_ = std::move(time_s);
+}
+
+void SessionBuilder::add_column(std::string_view name, std::vector<double>&& values) {
+    if (values.size() != time_.size())
+        throw std::logic_error("SessionBuilder::add_column: " + std::to_string(values.size()) +
+                               " values for " + std::to_string(time_.size()) + " rows");
+    channels_[column(name, false)].values = std::move(values);
 }
 
 void SessionBuilder::append(SessionBuilder&& other) {

@@ -9,6 +9,7 @@
 #include "csv_rows.hpp"
 #include "csv_tokenize.hpp"
 #include "file_util.hpp"
+#include "imuwb/common/huge_pages.hpp"
 #include "imuwb/protocol/number.hpp"
 #include "imuwb/session/builder.hpp"
 #include "imuwb/session/csv.hpp"
@@ -139,10 +140,8 @@ std::string guess_channel(std::string_view column_name) {
     return kind + "_" + axis;
 }
 
-namespace {
+namespace csvdetail {
 
-// Everything after the rows are read: channel mapping, the time column and its unit, unit checks
-// of the mapped columns, the raw column, and the session.
 LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, const CsvOptions& opt,
                          LoadReport& report) {
     using csvdetail::Column;
@@ -203,7 +202,11 @@ LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, co
         }
     }
 
-    std::vector<double> t(rows);
+    std::vector<double> t;
+    t.reserve(rows);
+    advise_huge_pages(t.data(), t.capacity() * sizeof(double));
+    t.resize(rows);
+    double nominal_hz = 0.0;  // the rate of a time base made here (none measured)
     if (tcol >= 0) {
         Column& tc = cols[static_cast<std::size_t>(tcol)];
         const std::string lname = lower(tc.file_name);
@@ -238,6 +241,7 @@ LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, co
         const double rate = opt.rate_hz > 0 ? opt.rate_hz : kDefaultVectorNavRateHz;
         for (std::size_t i = 0; i < rows; ++i)
             t[i] = static_cast<double>(i) / rate;
+        nominal_hz = rate;
         report.clock = opt.rate_hz > 0 ? "given-rate" : "assumed-rate";
         if (opt.rate_hz <= 0)
             report.warnings.push_back(source +
@@ -245,7 +249,7 @@ LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, co
     }
 
     SessionBuilder b;
-    b.reserve(rows);
+    if (nominal_hz > 0) b.set_nominal_rate(nominal_hz);
     if (raw_col >= 0 && opt.use_raw_column) {
         std::vector<std::string> ignored;
         for (const auto& c : cols)
@@ -257,10 +261,9 @@ LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, co
             source + ": column '" + cols[static_cast<std::size_t>(raw_col)].file_name +
             "' holds the sensor's own lines: used as the truth" +
             (list.empty() ? std::string() : "; derived columns ignored: " + list));
+        b.reserve(rows);
         protocol::Sample s;
         std::string why;
-        std::vector<double> tt;
-        tt.reserve(rows);
         for (std::size_t i = 0; i < rows; ++i) {
             if (decode_frame(raw_cells[i], s, why) == FrameKind::Sample) {
                 b.add(t[i], s);
@@ -314,20 +317,38 @@ LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, co
         }
         const bool quat_to_ypr =
             have_quat && !have_ypr && q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[3] >= 0;
-        std::vector<NamedValue> row;
-        for (std::size_t i = 0; i < rows; ++i) {
-            row.clear();
-            for (std::size_t c = 0; c < ncol; ++c)
-                if (!names[c].empty()) row.push_back({names[c], cols[c].values[i] * scale[c]});
-            if (quat_to_ypr) {
-                auto qv = [&](int k) { return cols[static_cast<std::size_t>(q[k])].values[i]; };
-                const Eigen::Quaterniond qq(qv(0), qv(1), qv(2), qv(3));
+        // Column by column: each file column is scaled in place and moved into the session,
+        // so the numbers are held once (no row-by-row copy). Channels in file order, then the
+        // angles derived from a quaternion.
+        std::vector<double> yaw, pitch, roll;
+        if (quat_to_ypr) {
+            yaw.resize(rows);
+            pitch.resize(rows);
+            roll.resize(rows);
+            auto qv = [&](int k, std::size_t i) {
+                return cols[static_cast<std::size_t>(q[k])].values[i];
+            };
+            for (std::size_t i = 0; i < rows; ++i) {
+                const Eigen::Quaterniond qq(qv(0, i), qv(1, i), qv(2, i), qv(3, i));
                 const Eigen::Vector3d ypr = protocol::ypr_from_quat(qq.normalized());
-                row.push_back({"yaw", ypr.x()});
-                row.push_back({"pitch", ypr.y()});
-                row.push_back({"roll", ypr.z()});
+                yaw[i] = ypr.x();
+                pitch[i] = ypr.y();
+                roll[i] = ypr.z();
             }
-            b.add_row(t[i], row);
+        }
+        b.set_times(std::move(t));
+        for (std::size_t c = 0; c < ncol; ++c) {
+            if (names[c].empty()) continue;
+            auto& v = cols[c].values;
+            if (scale[c] != 1.0)
+                for (double& x : v)
+                    x *= scale[c];
+            b.add_column(names[c], std::move(v));
+        }
+        if (quat_to_ypr) {
+            b.add_column("yaw", std::move(yaw));
+            b.add_column("pitch", std::move(pitch));
+            b.add_column("roll", std::move(roll));
         }
         report.lines_good = rows;
         for (const auto& c : cols)
@@ -351,11 +372,12 @@ LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, co
         {"delimiter", std::string(1, delim)},
         {"header", header},
         {"time_column", tcol >= 0 ? cols[static_cast<std::size_t>(tcol)].file_name : ""},
-        {"raw_column", raw_col >= 0 ? cols[static_cast<std::size_t>(raw_col)].file_name : ""}};
+        {"raw_column", raw_col >= 0 ? cols[static_cast<std::size_t>(raw_col)].file_name : ""},
+        {"parts", rr.parts()}};
     return r;
 }
 
-}  // namespace
+}  // namespace csvdetail
 
 LoadResult load_csv_text(std::string_view text, const std::string& source, const CsvOptions& opt) {
     LoadReport report;
@@ -375,68 +397,7 @@ LoadResult load_csv_text(std::string_view text, const std::string& source, const
                 return load_cancelled();
         }
     }
-    return build_session(rr, source, opt, report);
-}
-
-// Read size of the streaming loader, and the longest line it accepts (a binary file has none).
-constexpr std::size_t kBlockBytes = std::size_t{4} << 20;
-constexpr std::size_t kMaxLineBytes = std::size_t{16} << 20;
-
-LoadResult load_csv(const std::filesystem::path& path, const CsvOptions& opt) {
-    const std::string source = path.string();
-    detail::BlockFile f;
-    std::string err;
-    if (!f.open(path, err)) return load_error(err);
-    LoadReport report;
-    report.loader = "csv";
-    csvdetail::RowReader rr(source, opt, report);
-    // Blocks of the file, split into lines; a line cut by a block boundary is carried over.
-    std::string carry;
-    std::vector<char> block(kBlockBytes);
-    std::uint64_t no = 0, offset = 0, carry_start = 0;
-    bool reserved = false;
-    for (;;) {
-        const long n = f.read(block.data(), block.size(), err);
-        if (n < 0) return load_error(err);
-        if (n == 0) break;
-        const std::string_view chunk(block.data(), static_cast<std::size_t>(n));
-        std::size_t pos = 0;
-        while (pos < chunk.size()) {
-            const std::size_t e = chunk.find('\n', pos);
-            if (e == std::string_view::npos) {
-                if (carry.empty()) carry_start = offset + pos;
-                carry.append(chunk.substr(pos));
-                if (carry.size() > kMaxLineBytes)
-                    return load_error(rr.at(no + 1) + "a line longer than " +
-                                      std::to_string(kMaxLineBytes >> 20) +
-                                      " MiB (from byte offset " + std::to_string(carry_start) +
-                                      "): not a text table");
-                break;
-            }
-            bool ok;
-            if (carry.empty()) {
-                ok = rr.line(chunk.substr(pos, e - pos), ++no);
-            } else {
-                carry.append(chunk.substr(pos, e - pos));
-                ok = rr.line(carry, ++no);
-                carry.clear();
-            }
-            if (!ok) return load_error(rr.error());
-            pos = e + 1;
-        }
-        offset += static_cast<std::uint64_t>(n);
-        if (!reserved && rr.rows() > 0 && f.size() > offset) {
-            // Rows per byte of the first block, times the file size (+5 %).
-            reserved = true;
-            const double per_byte = static_cast<double>(rr.rows()) / static_cast<double>(offset);
-            rr.reserve(static_cast<std::size_t>(1.05 * per_byte * static_cast<double>(f.size())));
-        }
-        const double size = static_cast<double>(std::max<std::uint64_t>(f.size(), offset));
-        if (!report_progress(opt.progress, 0.8 * static_cast<double>(offset) / size))
-            return load_cancelled();
-    }
-    if (!carry.empty() && !rr.line(carry, ++no)) return load_error(rr.error());
-    return build_session(rr, source, opt, report);
+    return csvdetail::build_session(rr, source, opt, report);
 }
 
 }  // namespace imuwb::session

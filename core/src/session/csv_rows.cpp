@@ -1,9 +1,12 @@
 // The CSV row reader (csv_rows.hpp).
 #include "csv_rows.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <limits>
 
 #include "csv_tokenize.hpp"
+#include "imuwb/common/huge_pages.hpp"
 #include "imuwb/protocol/number.hpp"
 
 namespace imuwb::session::csvdetail {
@@ -36,13 +39,103 @@ bool is_raw_line(std::string_view cell) {
 RowReader::RowReader(std::string source, const CsvOptions& options, LoadReport& report)
     : source_(std::move(source)), opt_(options), report_(report) {}
 
+RowReader::RowReader(const RowReader& head, LoadReport& report)
+    : source_(head.source_),
+      opt_(head.opt_),
+      report_(report),
+      started_(head.started_),
+      delim_(head.delim_),
+      header_(head.header_),
+      raw_col_(head.raw_col_),
+      fast_(head.fast_) {
+    cols_.reserve(head.cols_.size());
+    for (const auto& c : head.cols_) {
+        Column k;
+        k.file_name = c.file_name;
+        k.channel = c.channel;
+        k.numeric = c.numeric;
+        cols_.push_back(std::move(k));
+    }
+    // The part's first rows must not settle the column kinds again.
+    settled_ = head.settled_;
+    row_.resize(cols_.size());
+}
+
+void RowReader::absorb(RowReader&& part, LoadReport& part_report) {
+    for (std::size_t c = 0; c < cols_.size(); ++c) {
+        auto& v = cols_[c].values;
+        const auto& w = part.cols_[c].values;
+        v.insert(v.end(), w.begin(), w.end());
+        std::vector<double>().swap(part.cols_[c].values);
+    }
+    raw_cells_.insert(raw_cells_.end(), std::make_move_iterator(part.raw_cells_.begin()),
+                      std::make_move_iterator(part.raw_cells_.end()));
+    rows_ += part.rows_;
+    parts_ += part.parts_;
+    report_.lines_total += part_report.lines_total;
+    report_.lines_bad += part_report.lines_bad;
+    // The part's problems in its order, under this reader's limit; those it held back count.
+    for (auto& w : part_report.warnings)
+        warn(std::move(w));
+    listed_ += part.listed_ - std::min(part.listed_, kMaxListed);
+}
+
+const char* RowReader::fast_row(const char* p, const char* end) {
+    const std::size_t ncol = cols_.size();
+    const bool ws = delim_ == ' ';
+    for (std::size_t c = 0; c < ncol; ++c) {
+        const char* e = protocol::scan_decimal(p, end, row_[c]);
+        if (!e || e == end) return nullptr;
+        if (c + 1 < ncol) {
+            if (ws ? (*e != ' ' && *e != '\t') : *e != delim_) return nullptr;
+        } else {
+            if (*e == '\r' && ++e == end) return nullptr;
+            if (*e != '\n') return nullptr;
+        }
+        p = e + 1;
+    }
+    ++report_.lines_total;
+    for (std::size_t c = 0; c < ncol; ++c)
+        cols_[c].values.push_back(row_[c]);
+    ++rows_;
+    return p;
+}
+
+std::size_t RowReader::lines(std::string_view text, std::uint64_t& no, bool& ok) {
+    ok = true;
+    const char* const begin = text.data();
+    const char* const end = begin + text.size();
+    const char* p = begin;
+    while (p < end) {
+        if (fast_) {
+            if (const char* q = fast_row(p, end)) {
+                ++no;
+                p = q;
+                continue;
+            }
+        }
+        const auto* nl =
+            static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+        if (!nl) break;
+        if (!line(std::string_view(p, static_cast<std::size_t>(nl - p)), ++no)) {
+            ok = false;
+            break;
+        }
+        p = nl + 1;
+    }
+    return static_cast<std::size_t>(p - begin);
+}
+
 std::string RowReader::at(std::uint64_t line) const {
     return source_ + ":" + std::to_string(line) + ": ";
 }
 
 void RowReader::reserve(std::size_t rows) {
     for (auto& c : cols_)
-        if (c.numeric) c.values.reserve(rows);
+        if (c.numeric) {
+            c.values.reserve(rows);
+            advise_huge_pages(c.values.data(), c.values.capacity() * sizeof(double));
+        }
     if (raw_col_ >= 0) raw_cells_.reserve(rows);
 }
 
@@ -75,7 +168,7 @@ bool RowReader::line(std::string_view l, std::uint64_t no) {
 bool RowReader::first_line(std::string_view l, std::uint64_t no) {
     started_ = true;
     delim_ = opt_.delimiter ? opt_.delimiter : detect_delimiter(l);
-    split_fields(l, delim_, fields_);
+    split_fields(l, delim_, fields_, arena_);
     if (opt_.has_header) {
         header_ = *opt_.has_header;
     } else {
@@ -95,13 +188,13 @@ bool RowReader::first_line(std::string_view l, std::uint64_t no) {
     }
     cols_.resize(ncol);
     for (std::size_t c = 0; c < ncol; ++c)
-        cols_[c].file_name = header_ ? fields_[c] : "col" + std::to_string(c + 1);
+        cols_[c].file_name = header_ ? std::string(fields_[c]) : "col" + std::to_string(c + 1);
     if (!header_) data_line(l, no);
     return true;
 }
 
 void RowReader::data_line(std::string_view l, std::uint64_t no) {
-    split_fields(l, delim_, fields_);
+    split_fields(l, delim_, fields_, arena_);
     ++report_.lines_total;
     const std::size_t ncol = cols_.size();
     if (fields_.size() != ncol) {
@@ -110,7 +203,8 @@ void RowReader::data_line(std::string_view l, std::uint64_t no) {
              std::to_string(fields_.size()) + ": row skipped");
         return;
     }
-    if (rows_ == 0) {  // the first good row decides which columns are numbers and which is raw
+    if (!settled_) {  // the first good row decides which columns are numbers and which is raw
+        settled_ = true;
         for (std::size_t c = 0; c < ncol; ++c) {
             double v;
             if (is_raw_line(fields_[c]) && raw_col_ < 0) {
@@ -120,23 +214,26 @@ void RowReader::data_line(std::string_view l, std::uint64_t no) {
                 cols_[c].numeric = false;
             }
         }
+        fast_ = raw_col_ < 0 &&
+                std::all_of(cols_.begin(), cols_.end(), [](const Column& k) { return k.numeric; });
+        row_.resize(ncol);
     }
-    row_.clear();
+    std::size_t k = 0;
     for (std::size_t c = 0; c < ncol; ++c) {
         if (static_cast<std::ptrdiff_t>(c) == raw_col_ || !cols_[c].numeric) continue;
         double v;
         if (!parse_cell(fields_[c], v)) {
-            warn(at(no) + "column '" + cols_[c].file_name + "': '" + fields_[c].substr(0, 40) +
-                 "' is not a number: row skipped");
+            warn(at(no) + "column '" + cols_[c].file_name + "': '" +
+                 std::string(fields_[c].substr(0, 40)) + "' is not a number: row skipped");
             ++report_.lines_bad;
             return;
         }
-        row_.push_back(v);
+        row_[k++] = v;
     }
-    std::size_t k = 0;
+    k = 0;
     for (std::size_t c = 0; c < ncol; ++c) {
         if (static_cast<std::ptrdiff_t>(c) == raw_col_)
-            raw_cells_.push_back(fields_[c]);
+            raw_cells_.emplace_back(fields_[c]);
         else if (cols_[c].numeric)
             cols_[c].values.push_back(row_[k++]);
     }

@@ -28,10 +28,23 @@ bool is_raw_line(std::string_view cell);
 class RowReader {
   public:
     RowReader(std::string source, const CsvOptions& options, LoadReport& report);
+    // A reader for a later part of the same file, settled as `head` is (delimiter, header,
+    // columns and their kinds) with none of its rows; it reports into `report`.
+    RowReader(const RowReader& head, LoadReport& report);
 
     // One physical line without its '\n' (a trailing '\r' is dropped), numbered from 1.
     // Returns false on a fatal error (then error() says what, naming the file and line).
     bool line(std::string_view l, std::uint64_t no);
+
+    // Every complete line of `text` (each ended by '\n'), numbered on from `no` (advanced).
+    // Rows of plain numbers take a fast path (the same values as line()); everything else goes
+    // through line(). Returns the bytes used, up to and including the last '\n'; `ok` is false
+    // on a fatal error (error()).
+    std::size_t lines(std::string_view text, std::uint64_t& no, bool& ok);
+
+    // Appends the rows, counts and problems of `part` (a later part of the file, read by the
+    // second constructor into `part_report`), as if this reader had read them itself.
+    void absorb(RowReader&& part, LoadReport& part_report);
 
     // Capacity for about `rows` rows in every column read so far (the streaming loader's
     // estimate from the file size), so that the columns do not grow by doubling.
@@ -47,6 +60,8 @@ class RowReader {
     char delimiter() const noexcept { return delim_; }
     bool header() const noexcept { return header_; }
     std::uint64_t rows() const noexcept { return rows_; }
+    // Parts of the file read at once by their own readers (1, or more after absorb()).
+    unsigned parts() const noexcept { return parts_; }
     std::ptrdiff_t raw_column() const noexcept { return raw_col_; }
     std::vector<Column>& columns() noexcept { return cols_; }
     std::vector<std::string>& raw_cells() noexcept { return raw_cells_; }
@@ -55,6 +70,9 @@ class RowReader {
   private:
     bool first_line(std::string_view l, std::uint64_t no);
     void data_line(std::string_view l, std::uint64_t no);
+    // One line of `ncol` plain numbers at p, ended by '\n' (or "\r\n"): appended, and the
+    // position after it returned; nullptr (nothing changed) for anything else.
+    const char* fast_row(const char* p, const char* end);
 
     std::string source_;
     const CsvOptions& opt_;
@@ -68,8 +86,17 @@ class RowReader {
     std::vector<std::string> raw_cells_;
     std::ptrdiff_t raw_col_ = -1;
     std::uint64_t rows_ = 0;
-    std::vector<std::string> fields_;
+    unsigned parts_ = 1;
+    bool settled_ = false;  // the column kinds are decided (by the first good row)
+    bool fast_ = false;     // every column numeric, no raw column: fast_row() applies
+    std::vector<std::string_view> fields_;  // the current line's fields (csv_tokenize.hpp)
+    std::string arena_;
     std::vector<double> row_;
 };
+
+// Everything after the rows are read (csv_import.cpp): channel mapping, the time column and its
+// unit, unit checks of the mapped columns, the raw column, and the session.
+LoadResult build_session(RowReader& rr, const std::string& source, const CsvOptions& opt,
+                         LoadReport& report);
 
 }  // namespace imuwb::session::csvdetail

@@ -14,48 +14,60 @@ std::string_view trim(std::string_view s) {
 }
 }  // namespace
 
-void split_fields(std::string_view line, char delim, std::vector<std::string>& out) {
+void split_fields(std::string_view line, char delim, std::vector<std::string_view>& out,
+                  std::string& arena) {
     out.clear();
+    arena.clear();
     while (!line.empty() && (line.back() == '\r' || line.back() == '\n'))
         line.remove_suffix(1);
     const bool ws = delim == ' ';
+    const auto is_sep = [&](char c) { return ws ? (c == ' ' || c == '\t') : c == delim; };
     std::size_t i = 0;
     if (ws) {
         while (i < line.size() && (line[i] == ' ' || line[i] == '\t'))
             ++i;
         if (i == line.size()) return;
     }
-    std::string field;
+    // Every byte of the line goes into the arena at most once, so with this capacity it never
+    // reallocates and the views into it stay valid.
+    bool reserved = false;
     while (true) {
-        field.clear();
         // Leading spaces of a field.
         while (!ws && i < line.size() && line[i] == ' ')
             ++i;
         if (i < line.size() && line[i] == '"') {
+            if (!reserved) {
+                arena.reserve(line.size());
+                reserved = true;
+            }
+            const std::size_t from = arena.size();
             ++i;
             while (i < line.size()) {
                 if (line[i] == '"') {
                     if (i + 1 < line.size() && line[i + 1] == '"') {
-                        field.push_back('"');
+                        arena.push_back('"');
                         i += 2;
                         continue;
                     }
                     ++i;
                     break;
                 }
-                field.push_back(line[i++]);
+                arena.push_back(line[i++]);
             }
             // Anything after the closing quote up to the delimiter is kept.
-            while (i < line.size() &&
-                   !(ws ? (line[i] == ' ' || line[i] == '\t') : line[i] == delim))
-                field.push_back(line[i++]);
-            out.push_back(field);
+            while (i < line.size() && !is_sep(line[i]))
+                arena.push_back(line[i++]);
+            out.emplace_back(arena.data() + from, arena.size() - from);
         } else {
             std::size_t j = i;
-            while (j < line.size() &&
-                   !(ws ? (line[j] == ' ' || line[j] == '\t') : line[j] == delim))
-                ++j;
-            out.emplace_back(trim(line.substr(i, j - i)));
+            if (ws) {
+                while (j < line.size() && !is_sep(line[j]))
+                    ++j;
+            } else {
+                j = line.find(delim, i);
+                if (j == std::string_view::npos) j = line.size();
+            }
+            out.push_back(trim(line.substr(i, j - i)));
             i = j;
         }
         if (i >= line.size()) break;

@@ -27,6 +27,7 @@ bool BlockFile::open(const std::filesystem::path& path, std::string& error) {
             return false;
         }
         if (st.st_size > 0) size_ = static_cast<std::uint64_t>(st.st_size);
+        regular_ = S_ISREG(st.st_mode);
     }
     ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
     return true;
@@ -46,6 +47,22 @@ long BlockFile::read(char* buf, std::size_t n, std::string& error) {
         got += static_cast<std::size_t>(r);
     }
     offset_ += got;
+    return static_cast<long>(got);
+}
+
+long BlockFile::read_at(std::uint64_t offset, char* buf, std::size_t n, std::string& error) const {
+    std::size_t got = 0;
+    while (got < n) {
+        const ssize_t r = ::pread(fd_, buf + got, n - got, static_cast<off_t>(offset + got));
+        if (r < 0) {
+            if (errno == EINTR) continue;
+            error = path_ + ": read error at byte offset " + std::to_string(offset + got) + ": " +
+                    std::strerror(errno);
+            return -1;
+        }
+        if (r == 0) break;
+        got += static_cast<std::size_t>(r);
+    }
     return static_cast<long>(got);
 }
 

@@ -18,12 +18,17 @@ class BlockFile {
     bool open(const std::filesystem::path& path, std::string& error);
     // Up to `n` bytes; 0 at the end; -1 with the path and byte offset in `error`.
     long read(char* buf, std::size_t n, std::string& error);
+    // Up to `n` bytes at `offset` (pread: any thread, any order; a regular file only).
+    long read_at(std::uint64_t offset, char* buf, std::size_t n, std::string& error) const;
     std::uint64_t size() const noexcept { return size_; }
+    // A regular file (read_at works); not a pipe, FIFO or character device.
+    bool seekable() const noexcept { return regular_; }
 
   private:
     int fd_ = -1;
     std::string path_;
     std::uint64_t size_ = 0, offset_ = 0;
+    bool regular_ = false;
 };
 
 }  // namespace imuwb::session::detail

@@ -53,6 +53,12 @@ class SessionBuilder {
 
     std::size_t size() const noexcept { return time_.size(); }
 
+    // Column-wise building, for loaders that hold whole columns: the times of every row (only
+    // on an empty builder), then whole channels of size() values each, moved in (a name given
+    // twice keeps the last). Throws std::logic_error on a size mismatch.
+    void set_times(std::vector<double>&& time_s);
+    void add_column(std::string_view name, std::vector<double>&& values);
+
     // Appends the rows of `other` after these (channels matched by name; a channel one side
     // lacks is NaN on that side's rows). `other` is empty afterwards. For loaders that decode
     // parts of a file in parallel and put them back together in file order.
@@ -74,7 +80,9 @@ class SessionBuilder {
     static constexpr std::size_t kMaxListedIndices = 5;
 
   private:
-    std::size_t column(std::string_view name);
+    // The channel of that name, created when new (filled with NaN for the rows so far unless
+    // `fill` is false: then it is left empty for add_column()).
+    std::size_t column(std::string_view name, bool fill = true);
     void set(std::size_t col, double v);
     void begin_row(double time_s);
 

@@ -37,6 +37,9 @@ struct CsvOptions {
     bool use_raw_column = true;  // a column of "$VN...*hh" lines is the truth when present
     double rate_hz = 0.0;        // for files without a time column (0: 40 Hz)
     ProgressFn progress;
+    // Threads that read parts of a large file (over 8 MiB) at once: 0 = up to two, as the
+    // hardware allows; 1 = one. The result is the same either way.
+    unsigned threads = 0;
 };
 
 // The channel a file column name is guessed to be ("" when unknown). Understands
