@@ -1,6 +1,7 @@
 // The CSV loader reads files block by block: lines cut by a block boundary, CR LF endings, a
 // last line without a newline, progress and cancel, and a file that has no lines at all.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -42,7 +43,8 @@ std::string numeric_csv_with_problems(std::size_t rows) {
         std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.6e,%+.5f", 0.005 * x, 1e-3 * std::sin(0.1 * x),
                       2e-4 * std::cos(0.07 * x), 1e-2 * static_cast<double>(i % 13));
         s += buf;
-        switch (i % 20011) {
+        // Sparse in the first half, so that the second part's problems are among the listed.
+        switch (i % (i < rows / 2 ? 40009 : 20011)) {
             case 7:
                 s += "\r";
                 break;
@@ -154,11 +156,19 @@ TEST(CsvStream, TwoPartsAndTheFastPathGiveTheLineByLineResult) {
     expect_same(mem, par, "two parts");
     // The problems are there to be found, in both halves, and beyond the listed ones.
     const auto& w = par.session.report.warnings;
-    // 12 rounds of 20011 rows, each with a short row, a word and a NUL line.
-    EXPECT_EQ(par.session.report.lines_bad, 36u);
+    // Rounds of a short row, a word and a NUL line: 3 in the first half, 6 in the second.
+    EXPECT_EQ(par.session.report.lines_bad, 27u);
     EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& x) {
-        return x.find("16 more problem(s) not listed") != std::string::npos;
+        return x.find("7 more problem(s) not listed") != std::string::npos;
     }));
+    // Some listed problems are the second part's: their line numbers are past the middle.
+    std::size_t second_half = 0;
+    for (const auto& x : w) {
+        const auto a = x.find(".csv:");
+        if (a == std::string::npos || a + 5 >= x.size() || !std::isdigit(static_cast<unsigned char>(x[a + 5]))) continue;
+        if (std::stoull(x.substr(a + 5)) > 120'000) ++second_half;
+    }
+    EXPECT_GE(second_half, 5u);
     // A row with an empty cell keeps NaN there, as the reader always did.
     std::size_t nans = 0;
     for (double v : par.session.channels.at(0).values)

@@ -203,7 +203,11 @@ LoadResult load_csv(const std::filesystem::path& path, const CsvOptions& opt) {
         return csvdetail::build_session(rr, source, opt, report);
     }
 
-    // The second part, in a thread of its own.
+    // The second part, in a thread of its own. It reads nothing of the first part's reader,
+    // which this thread goes on changing: what it needs of the head is copied here.
+    const std::uint64_t head_lines = no;
+    const double head_rows_per_byte =
+        static_cast<double>(rr.rows()) / static_cast<double>(head_end);
     LoadReport part_report;
     csvdetail::RowReader part(rr, part_report);
     std::atomic<bool> stop{false};
@@ -218,10 +222,9 @@ LoadResult load_csv(const std::filesystem::path& path, const CsvOptions& opt) {
                 part_outcome = Outcome::Error;
                 return;
             }
-            part_no += no;  // lines of the head
-            const double per_byte = static_cast<double>(rr.rows()) / static_cast<double>(head_end);
-            part.reserve(
-                static_cast<std::size_t>(1.05 * per_byte * static_cast<double>(size - mid)));
+            part_no += head_lines;
+            part.reserve(static_cast<std::size_t>(1.05 * head_rows_per_byte *
+                                                  static_cast<double>(size - mid)));
             part_outcome = stream_lines(at(part_err), mid, size, part, part_no, part_err,
                                         [&](std::uint64_t) { return !stop.load(); });
         } catch (...) {
