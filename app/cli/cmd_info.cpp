@@ -1,6 +1,7 @@
 // imuwb info FILE [--json]: what a recording holds. Raw VectorNav captures get the byte-level
 // summary of protocol/capture_summary.hpp; every other format is opened through io/open.hpp.
 #include <cstdio>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,8 @@
 #include "imuwb/io/open.hpp"
 #include "imuwb/pipeline/json.hpp"
 #include "imuwb/protocol/capture_summary.hpp"
+#include "imuwb/session/stream_summary.hpp"
+#include "imuwb/session/warnings.hpp"
 
 namespace imuwb::cli {
 
@@ -24,7 +27,9 @@ const char* const kInfoUsage =
     "with the gaps, duplicates and non-monotonic times found (--json: the `session` object of\n"
     "docs/cli-json.md). Raw captures also report `loader` and `clock` (the rate is assumed, 40 "
     "Hz,\n"
-    "unless --rate gives it).\n"
+    "unless --rate gives it). Our session files also get their received bytes framed as the\n"
+    "live link framed them (`stream`: the counters `imuwb record` and the live panel give,\n"
+    "defined in docs/session-format.md, \"Counters\").\n"
     "Exit status 1 when FILE cannot be read or holds no valid VectorNav line or packet.\n"
     "\n"
     "Options:\n"
@@ -56,6 +61,17 @@ void print_ref(std::ostream& out, const char* what, const protocol::FrameRef& r)
         << ")\n";
 }
 
+// The framer's error counters, one per line, named as docs/session-format.md ("Counters")
+// defines them; the same lines for a raw capture and for a session file's received bytes.
+void print_errors(std::ostream& out, const protocol::FramerCounters& c) {
+    out << "  checksum failures: " << c.checksum_failures << "\n"
+        << "  malformed lines: " << c.malformed_lines << "\n"
+        << "  oversized lines: " << c.oversized_lines << "\n"
+        << "  truncated lines: " << c.truncated_lines << "\n"
+        << "  binary CRC failures: " << c.binary_crc_failures << "\n"
+        << "  skipped bytes: " << c.skipped_bytes << "\n";
+}
+
 void print_text(std::ostream& out, const protocol::CaptureSummary& s) {
     const auto& c = s.counters;
     out << "file: " << s.source << "\n"
@@ -67,13 +83,8 @@ void print_text(std::ostream& out, const protocol::CaptureSummary& s) {
         out << "\n";
     }
     if (c.binary_packets) out << "  binary: " << c.binary_packets << "\n";
-    out << "errors:\n"
-        << "  checksum failures: " << c.checksum_failures << "\n"
-        << "  malformed lines: " << c.malformed_lines << "\n"
-        << "  oversized lines: " << c.oversized_lines << "\n"
-        << "  truncated lines: " << c.truncated_lines << "\n"
-        << "  binary CRC failures: " << c.binary_crc_failures << "\n"
-        << "  skipped bytes: " << c.skipped_bytes << "\n";
+    out << "errors:\n";
+    print_errors(out, c);
     if (s.sample_errors)
         out << "  undecodable samples: " << s.sample_errors << " (first: " << s.first_sample_error
             << ")\n";
@@ -116,8 +127,17 @@ int describe_session(const std::string& path, double rate, const Args& args, Io&
         io.err << "imuwb info: " << (r.ok() ? path + ": no IMU channel found" : r.message) << "\n";
         return kExitFailure;
     }
+    // A recording of ours: its received bytes framed as the live link framed them, so that
+    // these counts are the ones `imuwb record` and the live panel gave for the same bytes.
+    std::optional<protocol::CaptureSummary> stream;
+    if (sess.report.loader == "imuwb-session") {
+        stream = session::summarize_session_stream(path);
+        if (stream->status != Status::Ok) stream.reset();
+    }
     if (args.flag("json")) {
-        io.out << pipeline::session_json(sess).dump(2) << "\n";
+        auto j = pipeline::session_json(sess);
+        if (stream) j["stream"] = protocol::to_json(*stream);
+        io.out << j.dump(2) << "\n";
         return kExitOk;
     }
     const auto& rep = sess.report;
@@ -138,8 +158,14 @@ int describe_session(const std::string& path, double rate, const Args& args, Io&
            << rep.lines_bad << " bad)\n"
            << "time base: " << rep.gaps << " gaps, " << rep.duplicates << " duplicates, "
            << rep.non_monotonic << " non-monotonic\n";
+    if (stream) {
+        const auto& c = stream->counters;
+        io.out << "stream: " << c.total_bytes << " bytes received, " << c.good_lines
+               << " good lines, " << c.binary_packets << " binary packets\n";
+        print_errors(io.out, c);
+    }
     if (!rep.closed_cleanly) io.out << "recording: NOT closed cleanly (crash or kill)\n";
-    for (const auto& w : rep.warnings)
+    for (const auto& w : session::collapse_warnings(rep.warnings))
         io.out << "warning: " << w << "\n";
     return kExitOk;
 }

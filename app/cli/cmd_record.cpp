@@ -11,6 +11,7 @@
 
 #include "cmd_decls.hpp"
 #include "cmd_link_util.hpp"
+#include "imuwb/session/stream_summary.hpp"
 
 namespace imuwb::cli {
 
@@ -166,10 +167,18 @@ int cmd_record(const std::vector<std::string>& argv, Io& io) {
     }
     io.out << "recorded " << lines << " records (" << last.bytes_recorded << " bytes, " << samples
            << " samples decoded) to " << *out << "\n";
-    if (last.checksum_failures || last.malformed || last.skipped_bytes)
-        io.out << "  " << last.checksum_failures << " checksum failures, " << last.malformed
-               << " malformed lines, " << last.skipped_bytes
-               << " skipped bytes (kept in the file)\n";
+    // The counters of what was recorded, from the file itself: the numbers `imuwb info` gives
+    // for it (docs/session-format.md, "Counters"), not the live ones since the port opened.
+    const auto st = session::summarize_session_stream(*out);
+    if (st.status == Status::Ok) {
+        const auto& c = st.counters;
+        if (c.bad_lines() || c.binary_crc_failures || c.skipped_bytes)
+            io.out << "  " << c.checksum_failures << " checksum failures, "
+                   << c.malformed_lines + c.oversized_lines << " malformed lines, "
+                   << c.truncated_lines << " truncated lines, " << c.binary_crc_failures
+                   << " binary CRC failures, " << c.skipped_bytes
+                   << " skipped bytes (kept in the file)\n";
+    }
     return kExitOk;
 }
 

@@ -2,11 +2,13 @@
 // the file; a stalled device and an unplug are detected and reported; reconnecting resumes the
 // recording in the same session file with the gap marked.
 #include <algorithm>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include "imuwb/protocol/line.hpp"
 #include "imuwb/session/reader.hpp"
+#include <nlohmann/json.hpp>
 #include "pty_fixture.hpp"
 
 using namespace imuwb;
@@ -166,4 +168,83 @@ TEST(LinkFaults, WithoutAutoReconnectAnUnplugClosesTheFileCleanly) {
     EXPECT_TRUE(fc.closed_cleanly);
     EXPECT_FALSE(asyncLines(fc.lines).empty());
     link.shutdown();
+}
+
+// One count for the same bytes (issue 12): a faulty simulator recorded over a real
+// pseudo-terminal. The recording is bracketed by stalls of the simulator, so that nothing is in
+// flight when it starts or ends; then the live counters over the recording (Health, as the
+// workstation's live panel shows them), the counters `imuwb info --json` gives for the file
+// (its `stream`), and the faults the simulator says it injected in that window are the same.
+TEST(LinkFaults, LiveCountersTheFileAndTheSimulatorAgreeOnTheSameBytes) {
+    app();
+    PtyRig rig("onecount", simWith("corrupt=0.08,garbage=0.08,drop=0.02", 50));
+    LinkOptions opts = fastOptions();
+    opts.stall_timeout_ms = 5000;  // the brackets are stalls, not faults
+    Link link(nullptr, opts);
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    auto settle = [&] {  // nothing in flight, and a health report taken after that
+        spin(300);
+        const std::size_t n = rec.health.size();
+        EXPECT_TRUE(waitUntil([&] { return rec.health.size() >= n + 2; }, 3000));
+        return rec.health.back();
+    };
+    auto sim = [&] {
+        return rig.dev->with_device([](sim::VirtualVn100& d) { return d.counters(); });
+    };
+    rig.dev->set_stalled(true);
+    const Health h0 = settle();
+    const auto s0 = sim();
+    const auto file = rig.dir / "onecount.imuwb";
+    link.startRecording(QString::fromStdString(file.string()));
+    ASSERT_TRUE(waitUntil([&] { return !rec.started.empty(); }, 2000));
+    rig.dev->set_stalled(false);
+    spin(4000);
+    rig.dev->set_stalled(true);
+    const Health h1 = settle();
+    const auto s1 = sim();
+    link.stopRecording();
+    ASSERT_TRUE(waitUntil([&] { return !rec.stopped.empty(); }, 3000));
+    link.shutdown();
+    ASSERT_TRUE(rec.errors.empty()) << rec.errorText();
+
+    // The simulator's truth in the window.
+    const std::uint64_t sent = s1.async_lines - s0.async_lines;
+    const std::uint64_t corrupted = s1.corrupted - s0.corrupted;
+    const std::uint64_t garbage = s1.garbage_bytes - s0.garbage_bytes;
+    ASSERT_EQ(s1.replies, s0.replies) << "a command reply in the window: not the test meant";
+    ASSERT_GT(sent, 150u);
+    ASSERT_GT(corrupted, 0u) << "no corrupt line in the window: no test";
+    ASSERT_GT(garbage, 0u) << "no garbage in the window: no test";
+
+    // The file, as `imuwb info --json` counts it.
+    const std::string cmd = "'" + (::imuwb::test::binary_dir() / "app" / "imuwb").string() +
+                            "' info --json '" + file.string() + "'";
+    std::string out;
+    if (FILE* p = ::popen(cmd.c_str(), "r")) {
+        char buf[4096];
+        for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;)
+            out.append(buf, n);
+        ASSERT_EQ(::pclose(p), 0) << out;
+    }
+    const auto j = nlohmann::json::parse(out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << out;
+    ASSERT_TRUE(j.contains("stream")) << out;
+    const auto& st = j["stream"];
+    const auto& e = st["errors"];
+    const std::uint64_t f_good = st["good_lines"], f_bin = st["binary_packets"];
+    const std::uint64_t f_cs = e["checksum_failures"], f_crc = e["binary_crc_failures"];
+    const std::uint64_t f_mal = e["malformed_lines"], f_over = e["oversized_lines"],
+                        f_trunc = e["truncated_lines"], f_skip = e["skipped_bytes"];
+
+    // Live == file.
+    EXPECT_EQ(h1.lines_good - h0.lines_good, f_good + f_bin);
+    EXPECT_EQ(h1.checksum_failures - h0.checksum_failures, f_cs + f_crc);
+    EXPECT_EQ(h1.malformed - h0.malformed, f_mal + f_over + f_trunc);
+    EXPECT_EQ(h1.skipped_bytes - h0.skipped_bytes, f_skip);
+    // File == simulator.
+    EXPECT_EQ(f_cs, corrupted);
+    EXPECT_EQ(f_good, sent - corrupted);
+    EXPECT_EQ(f_skip, garbage);
+    EXPECT_EQ(f_mal + f_over + f_trunc + f_crc + f_bin, 0u);
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "imuwb/session/reader.hpp"
+#include "imuwb/session/stream_summary.hpp"
 #include "imuwb/sim/offline.hpp"
 #include "imuwb/sim/sample_session.hpp"
 #include "test_data.hpp"
@@ -74,8 +75,22 @@ TEST(SimOffline, SessionHoldsEveryByteTheDeviceSent) {
     ASSERT_TRUE(loaded.ok()) << loaded.message;
     const auto& c = dev.counters();
     EXPECT_EQ(loaded.session.size(), c.async_lines - c.corrupted);
-    // Bad records: the corrupted lines and the garbage bursts (each a record of its own).
-    EXPECT_EQ(loaded.session.report.lines_bad, c.corrupted + c.garbage_bursts);
+    // Bad lines: the corrupted ones. The garbage bursts (each a record of its own) are no
+    // lines: a warning says how many bytes in how many records (docs/session-format.md).
+    EXPECT_EQ(loaded.session.report.lines_bad, c.corrupted);
+    const std::string said = std::to_string(c.garbage_bytes) + " byte(s) in " +
+                             std::to_string(c.garbage_bursts) + " record(s) that are neither";
+    const auto& w = loaded.session.report.warnings;
+    EXPECT_TRUE(std::any_of(w.begin(), w.end(), [&](const std::string& x) {
+        return x.find(said) != std::string::npos;
+    })) << said;
+    // The received bytes, framed as the live link frames them: the simulator's faults exactly.
+    const auto st = imuwb::session::summarize_session_stream(file);
+    ASSERT_EQ(st.status, imuwb::Status::Ok) << st.message;
+    EXPECT_EQ(st.counters.good_lines, c.async_lines - c.corrupted);
+    EXPECT_EQ(st.counters.checksum_failures, c.corrupted);
+    EXPECT_EQ(st.counters.skipped_bytes, c.garbage_bytes);
+    EXPECT_EQ(st.counters.malformed_lines + st.counters.truncated_lines, 0u);
     EXPECT_NEAR(loaded.session.rate_hz, 40.0, 0.5);
     EXPECT_EQ(loaded.session.device.serial, dev.serial_number());
     ASSERT_NE(loaded.session.find("gyro_x"), nullptr);

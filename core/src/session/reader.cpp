@@ -96,6 +96,7 @@ struct Chunk {
     std::string why;
     std::uint64_t lines_total = 0, lines_good = 0, lines_bad = 0;
     std::uint64_t markers = 0, binary_undecoded = 0, other = 0;
+    std::uint64_t garbage_records = 0, garbage_bytes = 0;
     std::vector<std::pair<std::uint64_t, std::string>> bad;  // local line, reason (first few)
     std::vector<nlohmann::json> marker_list;                 // "line" local until merged
 
@@ -110,6 +111,14 @@ struct Chunk {
                 }
                 marker_list.push_back(std::move(m));
             }
+            return true;
+        }
+        if (rec.kind == format::RecordKind::Bytes &&
+            rec.data.find_first_of(std::string_view("$\xFA", 2)) == std::string::npos) {
+            // Bytes that are neither a line nor a packet (the live framer's skipped bytes):
+            // no line, so neither a good nor a bad one (docs/session-format.md, "Counters").
+            ++garbage_records;
+            garbage_bytes += rec.data.size();
             return true;
         }
         ++lines_total;
@@ -161,7 +170,7 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
     merged.reserve(static_cast<std::size_t>(file.size() / 128 + 16));  // ~140 bytes per YMR
     scan::ReplayState st;
     std::uint64_t lines_total = 0, lines_good = 0, lines_bad = 0, markers = 0;
-    std::uint64_t binary_undecoded = 0, other = 0;
+    std::uint64_t binary_undecoded = 0, other = 0, garbage_records = 0, garbage_bytes = 0;
     std::size_t bad_listed = 0;
     nlohmann::json marker_list = nlohmann::json::array();
     std::string read_error;
@@ -184,6 +193,8 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
         markers += c.markers;
         binary_undecoded += c.binary_undecoded;
         other += c.other;
+        garbage_records += c.garbage_records;
+        garbage_bytes += c.garbage_bytes;
         for (auto& [line, why] : c.bad)
             if (bad_listed++ < kMaxListedWarnings)
                 report.warnings.push_back(where(path, base + line) + why);
@@ -249,6 +260,11 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
     if (bad_listed > kMaxListedWarnings)
         report.warnings.push_back(std::to_string(bad_listed - kMaxListedWarnings) +
                                   " more bad line(s) not listed");
+    if (garbage_records)
+        report.warnings.push_back(
+            std::to_string(garbage_bytes) + " byte(s) in " + std::to_string(garbage_records) +
+            " record(s) that are neither a line nor a packet (line noise, a wrong baud rate): "
+            "kept in the file, skipped");
     if (binary_undecoded)
         report.warnings.push_back(
             std::to_string(binary_undecoded) +
@@ -256,10 +272,11 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
     if (info.closed_cleanly && info.trailer.is_object()) try {
             const auto lines = info.trailer.value("lines", std::uint64_t{0}) +
                                info.trailer.value("bytes_records", std::uint64_t{0});
-            if (lines != report.lines_total)
-                report.warnings.push_back(
-                    path.string() + ": the trailer counts " + std::to_string(lines) +
-                    " received frame(s) but the file holds " + std::to_string(report.lines_total));
+            if (lines != report.lines_total + garbage_records)
+                report.warnings.push_back(path.string() + ": the trailer counts " +
+                                          std::to_string(lines) +
+                                          " received frame(s) but the file holds " +
+                                          std::to_string(report.lines_total + garbage_records));
         } catch (const nlohmann::json::exception&) {
             report.warnings.push_back(path.string() +
                                       ": the #END trailer has fields of the wrong type");

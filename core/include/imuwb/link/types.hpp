@@ -66,6 +66,8 @@ struct DeviceConfig {
 };
 
 // Live counters, emitted about twice a second.
+// The framer counters here are the ones docs/session-format.md ("Counters") defines, since the
+// port was opened; `imuwb info` gives the same ones for a recording's bytes.
 struct Health {
     double lines_per_s = 0.0;         // good ASCII lines + binary packets per second (last window)
     double bytes_per_s = 0.0;         // every byte received per second (last window)

@@ -60,6 +60,9 @@ class CaptureSummarizer {
     CaptureSummarizer& operator=(const CaptureSummarizer&) = delete;
 
     void feed(std::span<const std::uint8_t> bytes) { framer_.feed(bytes); }
+    // The stream broke here (a port lost and reopened): a line cut by the break is truncated,
+    // and the next bytes may start inside a line, as after StreamFramer::finish().
+    void end_segment() { framer_.finish(); }
     void finish();
     // Valid after finish().
     const CaptureSummary& summary() const noexcept { return summary_; }
