@@ -7,6 +7,7 @@
 #include "cmd_decls.hpp"
 #include "imuwb/io/export.hpp"
 #include "imuwb/io/open.hpp"
+#include "imuwb/session/warnings.hpp"
 
 namespace imuwb::cli {
 
@@ -72,7 +73,7 @@ int cmd_convert(const std::vector<std::string>& argv, Io& io) {
                << rep.lines_bad << " bad; gaps " << rep.gaps << ", duplicates " << rep.duplicates
                << ", non-monotonic " << rep.non_monotonic
                << (rep.closed_cleanly ? "" : "; NOT closed cleanly") << "\n";
-        for (const auto& w : rep.warnings)
+        for (const auto& w : session::collapse_warnings(rep.warnings))
             io.out << "  warning: " << w << "\n";
         io::ExportOptions eo;
         if (!opt.topic.empty()) eo.topic = opt.topic;

@@ -6,6 +6,7 @@
 
 #include "imuwb/io/open.hpp"
 #include "imuwb/pipeline/quantity.hpp"
+#include "imuwb/session/warnings.hpp"
 
 namespace imuwb::cli {
 namespace {
@@ -59,7 +60,7 @@ OpenedSession open_input(const std::string& command, const std::string& file, co
     auto result = io::open_session(file, opt);
     if (!result.ok()) throw std::runtime_error(result.message);
     out.session = std::move(result.session);
-    for (const auto& w : out.session.report.warnings)
+    for (const auto& w : session::collapse_warnings(out.session.report.warnings))
         io.err << "imuwb " << command << ": warning: " << w << "\n";
     for (const auto& w : wanted) {
         const bool numeric = w.find_first_not_of("0123456789") == std::string::npos;

@@ -4,12 +4,15 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QMenu>
 #include <QMimeData>
 #include <QPalette>
 #include <QSettings>
+#include <QSplitter>
 #include <QUrl>
 
 #include <gtest/gtest.h>
@@ -141,4 +144,50 @@ TEST(Desktop, TheDarkThemeIsAppliedAndRememberedAcrossRuns) {
     MainWindow w(nullptr, quiet(true));  // restored: dark, as saved by the first window
     EXPECT_LT(lightness_of_window_colour(), 100);
     w.findChild<QAction*>(QStringLiteral("actionDarkTheme"))->setChecked(false);
+}
+
+// The view choices a user makes (units, estimator, tau grid, confidence, splitter sizes) come
+// back in the next run; a window that does not restore settings starts from the defaults.
+TEST(Desktop, ViewChoicesAreRememberedAcrossRuns) {
+    imuwb::test::ui_app();
+    QString unit_choice;
+    QByteArray split_state;
+    {
+        MainWindow w(nullptr, quiet(false));
+        w.resize(1400, 900);
+        auto* est = w.findChild<QComboBox*>(QStringLiteral("allanEstimator"));
+        auto* grid = w.findChild<QComboBox*>(QStringLiteral("allanGrid"));
+        auto* ci = w.findChild<QDoubleSpinBox*>(QStringLiteral("allanConfidence"));
+        auto* unit = w.findChild<QComboBox*>(QStringLiteral("overviewUnit0"));
+        auto* split = w.findChild<QSplitter*>(QStringLiteral("overviewSplitter"));
+        ASSERT_TRUE(est && grid && ci && unit && split);
+        est->setCurrentText(QStringLiteral("mdev"));
+        grid->setCurrentText(QStringLiteral("octave"));
+        ci->setValue(0.95);
+        ASSERT_GT(unit->count(), 1);
+        unit->setCurrentIndex(unit->count() - 1);
+        unit_choice = unit->currentText();
+        QList<int> sizes = split->sizes();
+        ASSERT_EQ(sizes.size(), 2);
+        sizes = {sizes[0] + sizes[1] - 200, 200};
+        split->setSizes(sizes);
+        split_state = split->saveState();
+        w.close();  // settings are saved on close
+    }
+    {
+        MainWindow w(nullptr, quiet(false));  // defaults
+        EXPECT_EQ(w.findChild<QComboBox*>(QStringLiteral("allanEstimator"))->currentText(),
+                  QStringLiteral("oadev"));
+    }
+    MainWindow w(nullptr, quiet(true));
+    EXPECT_EQ(w.findChild<QComboBox*>(QStringLiteral("allanEstimator"))->currentText(),
+              QStringLiteral("mdev"));
+    EXPECT_EQ(w.findChild<QComboBox*>(QStringLiteral("allanGrid"))->currentText(),
+              QStringLiteral("octave"));
+    EXPECT_DOUBLE_EQ(w.findChild<QDoubleSpinBox*>(QStringLiteral("allanConfidence"))->value(),
+                     0.95);
+    EXPECT_EQ(w.findChild<QComboBox*>(QStringLiteral("overviewUnit0"))->currentText(), unit_choice);
+    EXPECT_EQ(w.findChild<QSplitter*>(QStringLiteral("overviewSplitter"))->saveState(),
+              split_state);
+    QSettings().remove(QStringLiteral("view"));  // the other tests of this run start afresh
 }

@@ -126,6 +126,7 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
     sl->addWidget(table_, 1);
 
     auto* split = new QSplitter(Qt::Horizontal);
+    split->setObjectName(QStringLiteral("liveDashboardSplitter"));
     split->addWidget(plots_widget);
     split->addWidget(side);
     split->setStretchFactor(0, 3);

@@ -12,11 +12,13 @@
 #include <QStatusBar>
 
 #include "allan_view.hpp"
+#include "imuwb/session/warnings.hpp"
 #include "imuwb/sim/sample_session.hpp"
 #include "live_page.hpp"
 #include "overview_view.hpp"
 #include "parameter_view.hpp"
 #include "theme.hpp"
+#include "view_settings.hpp"
 
 namespace imuwb::ui {
 
@@ -208,7 +210,7 @@ void MainWindow::showSessionInfo() {
     for (const auto& c : s->channels)
         chans << QString::fromStdString(c.name);
     lines << tr("channels: %1").arg(chans.join(QStringLiteral(", ")));
-    for (const auto& w : r.warnings)
+    for (const auto& w : session::collapse_warnings(r.warnings))
         lines << tr("warning: %1").arg(QString::fromStdString(w));
     info_->setPlainText(lines.join(QLatin1Char('\n')));
     status_->setText(lines.front());
@@ -294,6 +296,7 @@ void MainWindow::saveSettings() const {
     s.setValue(QStringLiteral("window/page"), tabs_->currentIndex());
     s.setValue(QStringLiteral("view/dark"), dark_);
     s.setValue(QStringLiteral("analysis/datasheet"), QString::fromStdString(params_->datasheet()));
+    save_view_settings(this, s);
 }
 
 void MainWindow::restoreSettings() {
@@ -304,6 +307,7 @@ void MainWindow::restoreSettings() {
     setDark(s.value(QStringLiteral("view/dark"), false).toBool());
     const QString ds = s.value(QStringLiteral("analysis/datasheet")).toString();
     if (!ds.isEmpty()) params_->setDatasheet(ds);
+    restore_view_settings(this, s);
     updateRecentMenu();
 }
 

@@ -6,6 +6,7 @@
 
 #include "imuwb/calib/calib.hpp"
 #include "imuwb/render/report.hpp"
+#include "imuwb/session/warnings.hpp"
 #include "report_sections.hpp"
 #include "report_text.hpp"
 
@@ -75,10 +76,11 @@ void metadata_section(Document& d, const session::Session& s, const pipeline::An
     d.table(std::move(dq));
     if (!lr.warnings.empty()) {
         QString w = "Loader warnings:";
+        const auto kinds = session::collapse_warnings(lr.warnings);
         std::size_t shown = 0;
-        for (const auto& x : lr.warnings) {
+        for (const auto& x : kinds) {
             if (++shown > 12) {
-                w += QString("\n... and %1 more").arg(lr.warnings.size() - 12);
+                w += QString("\n... and %1 more lines of warnings").arg(kinds.size() - 12);
                 break;
             }
             w += "\n- " + q(x);
