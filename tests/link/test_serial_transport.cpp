@@ -40,18 +40,39 @@ struct RawPty {
 
 constexpr int kRounds = 20;
 
+// A serial transport open on a fresh raw pseudo-terminal, and every failure it reported.
+struct OpenPort {
+    RawPty pty;
+    std::unique_ptr<detail::Transport> t;
+    QStringList failures;
+    QString open_error;
+
+    OpenPort() {
+        app();
+        if (pty.path.empty()) {
+            open_error = QStringLiteral("openpty failed");
+            return;
+        }
+        t = detail::makeSerialTransport(QString::fromStdString(pty.path));
+        LinkError err;
+        if (!t->open(115200, err)) {
+            open_error = err.message;
+            t.reset();
+            return;
+        }
+        QObject::connect(t.get(), &detail::Transport::failed,
+                         [this](const QString& why) { failures << why; });
+    }
+};
+
 }  // namespace
 
 TEST(SerialTransport, ADrainedPortWhoseNotifierFiresLateIsNotLost) {
-    app();
-    RawPty pty;
-    ASSERT_FALSE(pty.path.empty()) << "openpty failed";
-    auto t = detail::makeSerialTransport(QString::fromStdString(pty.path));
-    LinkError err;
-    ASSERT_TRUE(t->open(115200, err)) << err.message.toStdString();
-    QStringList failures;
-    QObject::connect(t.get(), &detail::Transport::failed,
-                     [&](const QString& why) { failures << why; });
+    OpenPort port;
+    ASSERT_TRUE(port.t) << port.open_error.toStdString();
+    auto& t = port.t;
+    auto& pty = port.pty;
+    auto& failures = port.failures;
     int drained = 0;
     for (int i = 0; i < kRounds && failures.isEmpty(); ++i) {
         ASSERT_TRUE(pty.send("$VNYMR,+000.000*00\r\n"));
@@ -74,15 +95,11 @@ TEST(SerialTransport, ADrainedPortWhoseNotifierFiresLateIsNotLost) {
 }
 
 TEST(SerialTransport, AHangUpIsStillLost) {
-    app();
-    RawPty pty;
-    ASSERT_FALSE(pty.path.empty()) << "openpty failed";
-    auto t = detail::makeSerialTransport(QString::fromStdString(pty.path));
-    LinkError err;
-    ASSERT_TRUE(t->open(115200, err)) << err.message.toStdString();
-    QStringList failures;
-    QObject::connect(t.get(), &detail::Transport::failed,
-                     [&](const QString& why) { failures << why; });
+    OpenPort port;
+    ASSERT_TRUE(port.t) << port.open_error.toStdString();
+    auto& t = port.t;
+    auto& pty = port.pty;
+    auto& failures = port.failures;
     ASSERT_TRUE(pty.send("$VNYMR\r\n"));
     QByteArray got;
     ASSERT_TRUE(waitUntil(

@@ -205,6 +205,16 @@ TEST(NoiseKnownTruth, WhitePlusSinusoidIsNAloneAndTheBumpIsNoTerm) {
     EXPECT_NEAR(r.fit.periodic.tau_peak, 0.371 / f, 0.371 / f * kTolPeriodicF);
     EXPECT_TRUE(r.slope.periodic.found) << "the slope method did not avoid the bump";
     expect_lower_asymptotes(r, allan);
+    // The rate's spectrum has the same peak: at f to a bin, with A to 10 %.
+    NoiseParams checked = r;
+    imuwb::noise::check_periodic_in_spectrum(checked, y, tau0);
+    const auto& sp = checked.fit.periodic.spectrum;
+    ASSERT_TRUE(sp.checked) << sp.note;
+    EXPECT_TRUE(sp.found) << sp.note << ": ratio " << sp.ratio << ", needed " << sp.threshold;
+    EXPECT_NEAR(sp.frequency_hz, f, sp.bin_hz) << sp.note;
+    EXPECT_LT(sp.bin_hz, 0.2 * f) << sp.note;
+    EXPECT_NEAR(sp.amplitude, A, 0.1 * A) << sp.note;
+    EXPECT_NE(describe(checked.fit.periodic).find("spectrum shows it too"), std::string::npos);
 }
 
 TEST(NoiseKnownTruth, SixtyWhiteRecordsInventNoTermAndNoSinusoid) {

@@ -99,6 +99,14 @@ TEST(RealNoise, TheMatlabFilesBumpIsOneSinusoidOnBothLevelGyroAxes) {
     // One disturbance: both axes see the same frequency (5 %), gyro_x more strongly.
     EXPECT_NEAR(py.frequency_hz, px.frequency_hz, 0.05 * px.frequency_hz);
     EXPECT_GT(px.amplitude, py.amplitude);
+    // The spectrum of the rate has the same peak, where the Allan fit put it (within 30 %, the
+    // bump's frequency being read off a broad hump) and as strong (within a factor 2).
+    const auto& sx = px.spectrum;
+    ASSERT_TRUE(sx.checked) << sx.note;
+    EXPECT_TRUE(sx.found) << sx.note << ": ratio " << sx.ratio << ", needed " << sx.threshold;
+    EXPECT_NEAR(sx.frequency_hz, px.frequency_hz, 0.3 * px.frequency_hz) << sx.note;
+    EXPECT_GT(sx.amplitude, 0.5 * px.amplitude);
+    EXPECT_LT(sx.amplitude, 2.0 * px.amplitude);
     // And it is no noise term: the slope method read neither K nor Q from its sides.
     EXPECT_FALSE(x->noise->slope[noise::Term::RateRandomWalk].resolved)
         << x->noise->slope[noise::Term::RateRandomWalk].value;

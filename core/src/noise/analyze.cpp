@@ -13,7 +13,15 @@ NoiseParams estimate_noise_from_rate(std::span<const double> rate, double tau0,
     ao.grid.kind = analysis::TauGrid::Kind::Dense;
     ao.confidence = true;
     const auto allan = analysis::compute_allan(rate, ao, progress);
-    return estimate_noise(allan, quantity, options);
+    NoiseParams p = estimate_noise(allan, quantity, options);
+    check_periodic_in_spectrum(p, rate, tau0);
+    return p;
+}
+
+void check_periodic_in_spectrum(NoiseParams& params, std::span<const double> rate, double tau0) {
+    auto& per = params.fit.periodic;
+    if (per.found && tau0 > 0)
+        per.spectrum = analysis::check_sinusoid_in_spectrum(rate, 1.0 / tau0, per.frequency_hz);
 }
 
 }  // namespace imuwb::noise

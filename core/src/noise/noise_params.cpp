@@ -104,8 +104,17 @@ std::string describe(const PeriodicTerm& p) {
     std::string s = "sinusoid " + fmt(p.frequency_hz) + " Hz (period " + fmt(1.0 / p.frequency_hz) +
                     " s), amplitude " + fmt(p.amplitude);
     if (std::isfinite(p.amplitude_uncertainty)) s += " +- " + fmt(p.amplitude_uncertainty, 2);
-    return s + " " + p.unit + ", bump top at tau " + fmt(p.tau_peak) +
-           " s (kept out of the noise terms)";
+    s += " " + p.unit + ", bump top at tau " + fmt(p.tau_peak) + " s (kept out of the noise terms)";
+    const auto& sp = p.spectrum;
+    if (sp.checked && sp.found)
+        s += "; the rate's spectrum shows it too: a peak at " + fmt(sp.frequency_hz) +
+             " Hz, amplitude " + fmt(sp.amplitude) + " " + p.unit + ", " + fmt(sp.ratio, 2) +
+             "x the background";
+    else if (sp.checked)
+        s += "; the rate's spectrum has no peak near it (the highest is " + fmt(sp.ratio, 2) +
+             "x the background, " + fmt(sp.threshold, 2) +
+             "x needed): a bump the spectrum does not confirm";
+    return s;
 }
 
 std::string lower_asymptote_rule(double tau0) {

@@ -80,6 +80,7 @@ void analyse_channel(const session::Channel& ch, std::size_t first, std::size_t 
     if (!q || ao.input != analysis::InputKind::Rate) return;
     out.noise = noise::estimate_noise(out.allan, *q, opt.noise_options);
     out.noise->channel = ch.name;
+    noise::check_periodic_in_spectrum(*out.noise, data, tau0);  // the same peak in the spectrum?
     if (spec) out.comparison = noise::compare(*out.noise, *spec);
 }
 

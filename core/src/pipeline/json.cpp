@@ -132,6 +132,16 @@ json periodic_json(const noise::PeriodicTerm& p) {
         j["amplitude_uncertainty"] = number(p.amplitude_uncertainty);
         j["tau_peak"] = number(p.tau_peak);
         j["evidence"] = number(p.deviance_gain);
+        const auto& sp = p.spectrum;
+        json spec = {{"checked", sp.checked}, {"note", sp.note}};
+        if (sp.checked)
+            spec.update({{"found", sp.found},
+                         {"frequency_hz", number(sp.frequency_hz)},
+                         {"bin_hz", number(sp.bin_hz)},
+                         {"amplitude", number(sp.amplitude)},
+                         {"ratio", number(sp.ratio)},
+                         {"threshold", number(sp.threshold)}});
+        j["spectrum"] = std::move(spec);
     } else {
         j["reason"] = p.reason;
     }

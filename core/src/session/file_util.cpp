@@ -33,27 +33,13 @@ bool BlockFile::open(const std::filesystem::path& path, std::string& error) {
     return true;
 }
 
-long BlockFile::read(char* buf, std::size_t n, std::string& error) {
+long BlockFile::fill(char* buf, std::size_t n, std::uint64_t offset, bool positional,
+                     std::string& error) const {
     std::size_t got = 0;
     while (got < n) {  // fill the block (pipes and FIFOs return short reads)
-        const ssize_t r = ::read(fd_, buf + got, n - got);
-        if (r < 0) {
-            if (errno == EINTR) continue;
-            error = path_ + ": read error at byte offset " + std::to_string(offset_ + got) + ": " +
-                    std::strerror(errno);
-            return -1;
-        }
-        if (r == 0) break;
-        got += static_cast<std::size_t>(r);
-    }
-    offset_ += got;
-    return static_cast<long>(got);
-}
-
-long BlockFile::read_at(std::uint64_t offset, char* buf, std::size_t n, std::string& error) const {
-    std::size_t got = 0;
-    while (got < n) {
-        const ssize_t r = ::pread(fd_, buf + got, n - got, static_cast<off_t>(offset + got));
+        const ssize_t r = positional
+                              ? ::pread(fd_, buf + got, n - got, static_cast<off_t>(offset + got))
+                              : ::read(fd_, buf + got, n - got);
         if (r < 0) {
             if (errno == EINTR) continue;
             error = path_ + ": read error at byte offset " + std::to_string(offset + got) + ": " +
@@ -64,6 +50,16 @@ long BlockFile::read_at(std::uint64_t offset, char* buf, std::size_t n, std::str
         got += static_cast<std::size_t>(r);
     }
     return static_cast<long>(got);
+}
+
+long BlockFile::read(char* buf, std::size_t n, std::string& error) {
+    const long got = fill(buf, n, offset_, false, error);
+    if (got > 0) offset_ += static_cast<std::uint64_t>(got);
+    return got;
+}
+
+long BlockFile::read_at(std::uint64_t offset, char* buf, std::size_t n, std::string& error) const {
+    return fill(buf, n, offset, true, error);
 }
 
 }  // namespace imuwb::session::detail

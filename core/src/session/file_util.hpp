@@ -25,6 +25,10 @@ class BlockFile {
     bool seekable() const noexcept { return regular_; }
 
   private:
+    // Up to `n` bytes, by read() or by pread() at `offset`; errors name `offset`.
+    long fill(char* buf, std::size_t n, std::uint64_t offset, bool positional,
+              std::string& error) const;
+
     int fd_ = -1;
     std::string path_;
     std::uint64_t size_ = 0, offset_ = 0;

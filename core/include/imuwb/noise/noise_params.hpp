@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "imuwb/analysis/allan.hpp"
+#include "imuwb/analysis/spectrum.hpp"
 #include "imuwb/common/progress.hpp"
 
 namespace imuwb::noise {
@@ -75,6 +76,9 @@ struct PeriodicTerm {
     double tau_peak = 0.0;               // 0.371 / f (s)
     double deviance_gain = 0.0;          // what it improves the fit by (deflated deviance)
     std::string unit;                    // rad/s, m/s^2, T
+    // The same disturbance looked for in the rate's spectrum (filled by whoever has the rate:
+    // pipeline::analyze; unchecked otherwise).
+    analysis::SpectralPeak spectrum;
 };
 // One line for people (CLI, GUI, report): "sinusoid 0.0415 Hz (period 24.1 s), amplitude
 // 0.000588 +- 6.8e-05 rad/s, bump top at tau 8.93 s", or why none was kept.
@@ -149,6 +153,10 @@ MethodResult fit_method(const analysis::AllanResult& allan, SensorQuantity quant
 NoiseParams estimate_noise_from_rate(std::span<const double> rate, double tau0,
                                      SensorQuantity quantity, const NoiseOptions& options = {},
                                      const ProgressFn& progress = {});
+
+// Looks for the fit's sinusoid (when it found one) in the spectrum of the rate it was read from
+// (analysis::check_sinusoid_in_spectrum) and records what it finds in fit.periodic.spectrum.
+void check_periodic_in_spectrum(NoiseParams& params, std::span<const double> rate, double tau0);
 
 // sigma^2 of the five-term model at tau; coefficients are the parameters in SI (Q, N, B, K, R).
 double model_avar(const std::array<double, kTermCount>& params, double tau) noexcept;
