@@ -226,12 +226,26 @@ TEST(SessionAnalysis, SelectedRangeIsWhatTheAllanAndTableUse) {
     auto* table = w.parameters()->table("gyro");
     ASSERT_NE(table, nullptr);
     // The VN-100's noise density is a typical figure: the ratio, never within or outside spec.
-    const QString n_cell = table->item(1, 2)->text();
+    const QString n_cell = table->item(1, imuwb::ui::ParameterView::kFirstChannelColumn)->text();
     EXPECT_TRUE(n_cell.contains(QStringLiteral("x typical"))) << n_cell.toStdString();
     EXPECT_FALSE(n_cell.contains(QStringLiteral("within")) ||
                  n_cell.contains(QStringLiteral("outside")) ||
                  n_cell.contains(QStringLiteral("marginal")))
         << n_cell.toStdString();
+    // The datasheet figure is in view beside the values at 1280x720, not scrolled off.
+    w.resize(1280, 720);
+    for (int i = 0; i < w.tabs()->count(); ++i)
+        if (w.tabs()->widget(i) == w.parameters() ||
+            w.tabs()->widget(i)->isAncestorOf(w.parameters()))
+            w.tabs()->setCurrentIndex(i);
+    QCoreApplication::processEvents();
+    ASSERT_TRUE(table->isVisible());
+    const int ds = imuwb::ui::ParameterView::kDatasheetColumn;
+    EXPECT_EQ(table->horizontalHeaderItem(ds)->text(), QStringLiteral("datasheet"));
+    EXPECT_FALSE(table->item(1, ds)->text().isEmpty());
+    EXPECT_LE(table->columnViewportPosition(ds) + table->columnWidth(ds),
+              table->viewport()->width())
+        << "the datasheet column is off screen";
 }
 
 TEST(SessionAnalysis, EstimatorChangeRerunsAndCancelStopsTheWorker) {

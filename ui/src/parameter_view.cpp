@@ -91,10 +91,11 @@ void ParameterView::rebuild() {
         t->setObjectName(QStringLiteral("parameterTable_%1").arg(q(sec.sensor)));
         t->setEditTriggers(QAbstractItemView::NoEditTriggers);
         const auto& chans = sec.rows.front().channels;
-        QStringList header = {tr("term"), tr("unit")};
+        // The datasheet figure beside the term, before the (wide) per-axis values, so that it
+        // stays in view next to them at any window width.
+        QStringList header = {tr("term"), tr("unit"), tr("datasheet")};
         for (const auto& c : chans)
             header << q(c);
-        header << tr("datasheet");
         t->setColumnCount(static_cast<int>(header.size()));
         t->setHorizontalHeaderLabels(header);
         t->setRowCount(static_cast<int>(sec.rows.size()));
@@ -134,9 +135,9 @@ void ParameterView::rebuild() {
                 if (c.verdict == "within") item->setBackground(QColor(120, 200, 120, 90));
                 if (c.verdict == "marginal") item->setBackground(QColor(230, 200, 60, 90));
                 if (c.verdict == "outside") item->setBackground(QColor(230, 80, 60, 90));
-                t->setItem(row, static_cast<int>(2 + i), item);
+                t->setItem(row, static_cast<int>(kFirstChannelColumn + i), item);
             }
-            t->setItem(row, static_cast<int>(2 + r.cells.size()),
+            t->setItem(row, kDatasheetColumn,
                        new QTableWidgetItem(r.spec.empty() ? QStringLiteral("-") : q(r.spec)));
             ++row;
         }

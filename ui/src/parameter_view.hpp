@@ -31,6 +31,10 @@ class ParameterView : public QWidget {
     QTableWidget* table(const std::string& sensor) const;
     bool hasData() const { return report_ != nullptr; }
 
+    // Columns of a table: term, unit, the datasheet figure, then one per axis.
+    static constexpr int kDatasheetColumn = 2;
+    static constexpr int kFirstChannelColumn = 3;
+
   signals:
     void datasheetChanged();
 
