@@ -65,14 +65,19 @@ struct OpenPort {
     }
 };
 
+// Every test gets a port of its own; the names are the fixture's.
+class SerialTransport : public ::testing::Test {
+  protected:
+    OpenPort port;
+    std::unique_ptr<detail::Transport>& t = port.t;
+    RawPty& pty = port.pty;
+    QStringList& failures = port.failures;
+};
+
 }  // namespace
 
-TEST(SerialTransport, ADrainedPortWhoseNotifierFiresLateIsNotLost) {
-    OpenPort port;
-    ASSERT_TRUE(port.t) << port.open_error.toStdString();
-    auto& t = port.t;
-    auto& pty = port.pty;
-    auto& failures = port.failures;
+TEST_F(SerialTransport, ADrainedPortWhoseNotifierFiresLateIsNotLost) {
+    ASSERT_TRUE(t) << port.open_error.toStdString();
     int drained = 0;
     for (int i = 0; i < kRounds && failures.isEmpty(); ++i) {
         ASSERT_TRUE(pty.send("$VNYMR,+000.000*00\r\n"));
@@ -94,12 +99,8 @@ TEST(SerialTransport, ADrainedPortWhoseNotifierFiresLateIsNotLost) {
     EXPECT_TRUE(t->isOpen());
 }
 
-TEST(SerialTransport, AHangUpIsStillLost) {
-    OpenPort port;
-    ASSERT_TRUE(port.t) << port.open_error.toStdString();
-    auto& t = port.t;
-    auto& pty = port.pty;
-    auto& failures = port.failures;
+TEST_F(SerialTransport, AHangUpIsStillLost) {
+    ASSERT_TRUE(t) << port.open_error.toStdString();
     ASSERT_TRUE(pty.send("$VNYMR\r\n"));
     QByteArray got;
     ASSERT_TRUE(waitUntil(
