@@ -17,6 +17,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 target_compile_definitions(test_session PRIVATE
   IMUWB_WRITER_HELPER="$<TARGET_FILE:session_writer_helper>")
-imuwb_add_test(NAME test_session_writer_threads SOURCES test_writer_threads.cpp LIBS imuwb_session
+imuwb_add_test(NAME test_session_writer_threads SOURCES test_writer_threads.cpp
+               test_csv_parts_threads.cpp LIBS imuwb_session
                LABEL threads)
 set_source_files_properties(test_resume.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
