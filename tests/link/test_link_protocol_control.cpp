@@ -7,6 +7,7 @@
 
 #include "imuwb/protocol/ascii.hpp"
 #include "imuwb/protocol/line.hpp"
+#include "imuwb/session/reader.hpp"
 #include "pty_fixture.hpp"
 
 using namespace imuwb;
@@ -144,4 +145,52 @@ TEST(LinkProtocolControl, Crc16OnAFirmwareThatTakesThreeIsFoundByItsReplies) {
     EXPECT_TRUE(rec.errors.empty()) << rec.errorText();
     EXPECT_EQ(rig.dev->with_device([](sim::VirtualVn100& d) { return d.async_rate_hz(); }), 20.0);
     link.shutdown();
+}
+
+// Honest gaps in a recording (issue 14, item 5): with the ",T" serial count on, the session
+// file's gaps are the lines the unit dropped, counted from the count (the truth: what the
+// simulator put on the lines it sent), and nothing else, whatever the pty's timing did.
+TEST(LinkProtocolControl, ARecordingWithTheSerialCountHasItsDroppedLinesAsItsOnlyGaps) {
+    app();
+    PtyRig rig("countgaps", sim50("drop=0.05"));
+    Link link(nullptr, fastOptions());
+    Recorder rec(link);
+    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
+    DeviceConfig cfg;
+    cfg.serial_count = 1;
+    link.configure(cfg);
+    ASSERT_TRUE(waitUntil([&] { return rec.configs.size() >= 2; }, 8000)) << rec.errorText();
+    spin(300);  // every line from here on has its count
+    const auto file = rig.dir / "countgaps.imuwb";
+    link.startRecording(QString::fromStdString(file.string()));
+    ASSERT_TRUE(waitUntil([&] { return !rec.started.empty(); }, 2000));
+    spin(3000);
+    link.stopRecording();
+    ASSERT_TRUE(waitUntil([&] { return !rec.stopped.empty(); }, 3000));
+    link.shutdown();
+
+    const auto loaded = session::load_session(file);
+    ASSERT_TRUE(loaded.ok()) << loaded.message;
+    const auto* count = loaded.session.find("count");
+    ASSERT_NE(count, nullptr);
+    ASSERT_GT(count->values.size(), 100u);
+    const auto first = static_cast<long long>(count->values.front());
+    const auto last = static_cast<long long>(count->values.back());
+    std::set<long long> sent;
+    for (const auto& l : rig.emitted->snapshot())
+        if (const long long c = countOf(l); c >= first && c <= last) sent.insert(c);
+    std::uint64_t missing = 0, runs = 0;
+    for (long long c = first; c <= last; ++c)
+        if (!sent.count(c)) {
+            ++missing;
+            if (c == first || sent.count(c - 1)) ++runs;
+        }
+    ASSERT_GT(missing, 0u) << "the drop fault dropped nothing: no test";
+    EXPECT_EQ(loaded.session.report.gaps, runs);
+    EXPECT_EQ(loaded.session.report.duplicates, 0u);
+    const std::string said = "(" + std::to_string(missing) + " sample(s) missing)";
+    const auto& w = loaded.session.report.warnings;
+    EXPECT_TRUE(std::any_of(w.begin(), w.end(), [&](const std::string& x) {
+        return x.find(said) != std::string::npos;
+    })) << said;
 }

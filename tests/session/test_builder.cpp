@@ -129,3 +129,42 @@ TEST(SessionBuilder, EmptyFinish) {
     EXPECT_EQ(s.size(), 0u);
     EXPECT_EQ(s.rate_hz, 0.0);
 }
+
+// Honest gaps (issue 14, item 5): a 200 Hz stream whose host reads two lines at a time (pairs
+// with one receive time, then a 10 ms pause) and that lost 3 lines once. With the sensor's own
+// counter (",T") the gap is the lost lines, counted exactly; the receive pauses are said to be
+// bursts. Without the counter every pause looks like a gap.
+TEST(SessionBuilder, TheSensorsCounterTellsLostSamplesFromReceiveBursts) {
+    auto build = [](bool with_count) {
+        SessionBuilder b;
+        double count = 1;
+        for (int i = 0; i < 2000; ++i) {
+            const double t = 0.010 * (i / 2) + (i >= 1000 ? 0.015 : 0.0);
+            if (i == 1000) count += 3;  // three lines lost
+            Sample s;
+            s.fields = imuwb::protocol::field::Gyro;
+            s.gyro = {1e-3, 0, 0};
+            if (with_count) {
+                s.fields |= imuwb::protocol::field::Count;
+                s.count = static_cast<std::uint64_t>(count);
+            }
+            b.add(t, s);
+            count += 1;
+        }
+        return b.finish();
+    };
+    const Session counted = build(true);
+    EXPECT_EQ(counted.report.gaps, 1u);
+    EXPECT_EQ(counted.report.duplicates, 0u);
+    EXPECT_EQ(counted.report.non_monotonic, 0u);
+    bool said_missing = false, said_bursts = false;
+    for (const auto& w : counted.report.warnings) {
+        said_missing = said_missing ||
+                       w.find("(3 sample(s) missing) before sample(s) 1000") != std::string::npos;
+        said_bursts = said_bursts || w.find("receiving in bursts") != std::string::npos;
+    }
+    EXPECT_TRUE(said_missing);
+    EXPECT_TRUE(said_bursts);
+    const Session timed = build(false);
+    EXPECT_GT(timed.report.gaps, 500u) << "the contrast: receive times alone";
+}

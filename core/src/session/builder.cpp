@@ -218,7 +218,57 @@ static double counted_rate(const std::vector<double>& t) {
     return span > 0 ? static_cast<double>(steps) / span : 0.0;
 }
 
-double check_time_base(const std::vector<double>& t, double given_hz, LoadReport& report) {
+namespace {
+
+// check_time_base with the sensor's counter (see builder.hpp).
+void check_counter(const std::vector<double>& t, const std::vector<double>& c, double nominal,
+                   LoadReport& report) {
+    std::vector<std::size_t> gap_i, dup_i, back_i;
+    std::uint64_t missing = 0, pauses = 0;
+    for (std::size_t i = 1; i < c.size(); ++i) {
+        const double d = c[i] - c[i - 1];
+        if (d == 0) {
+            if (report.duplicates++ < SessionBuilder::kMaxListedIndices) dup_i.push_back(i);
+        } else if (d < 0) {
+            if (report.non_monotonic++ < SessionBuilder::kMaxListedIndices) back_i.push_back(i);
+        } else if (d > 1) {
+            if (report.gaps++ < SessionBuilder::kMaxListedIndices) gap_i.push_back(i);
+            missing += static_cast<std::uint64_t>(d - 1);
+        }
+        if (nominal > 0 && t[i] - t[i - 1] > 1.5 * nominal) ++pauses;
+    }
+    if (report.gaps) {
+        std::ostringstream os;
+        os << report.gaps << " gap(s) in the sensor's own sample count (" << missing
+           << " sample(s) missing) before sample(s) ";
+        list_indices(os, gap_i, report.gaps);
+        report.warnings.push_back(os.str());
+    }
+    if (report.duplicates) {
+        std::ostringstream os;
+        os << report.duplicates << " repeated sample count(s) at sample(s) ";
+        list_indices(os, dup_i, report.duplicates);
+        report.warnings.push_back(os.str());
+    }
+    if (report.non_monotonic) {
+        std::ostringstream os;
+        os << report.non_monotonic << " step(s) back in the sample count at sample(s) ";
+        list_indices(os, back_i, report.non_monotonic);
+        report.warnings.push_back(os.str());
+    }
+    if (pauses > report.gaps) {
+        std::ostringstream os;
+        os << "the receive times pause longer than 1.5 periods " << pauses
+           << " time(s), the sensor's count " << report.gaps
+           << " time(s): the other pauses are the host receiving in bursts, not lost samples";
+        report.warnings.push_back(os.str());
+    }
+}
+
+}  // namespace
+
+double check_time_base(const std::vector<double>& t, double given_hz, LoadReport& report,
+                       const std::vector<double>* counts) {
     const std::size_t n = t.size();
     double rate = given_hz > 0 ? given_hz : 0.0;
     if (rate <= 0 && n >= 2) {
@@ -254,6 +304,14 @@ double check_time_base(const std::vector<double>& t, double given_hz, LoadReport
     report.gaps = report.duplicates = report.non_monotonic = 0;
     std::vector<std::size_t> gap_i, dup_i, back_i;
     const double nominal = rate > 0 ? 1.0 / rate : 0.0;
+    if (counts && counts->size() == n && n >= 2) {
+        check_counter(t, *counts, nominal, report);
+        // The sensor's rate: its counts over the span (lost samples included), not the rate
+        // at which lines happened to arrive.
+        const double span = t.back() - t.front(), counted = counts->back() - counts->front();
+        if (given_hz <= 0 && span > 0 && counted > 0) rate = counted / span;
+        return rate;
+    }
     for (std::size_t i = 1; i < n; ++i) {
         const double d = t[i] - t[i - 1];
         if (d == 0) {
@@ -288,7 +346,7 @@ double check_time_base(const std::vector<double>& t, double given_hz, LoadReport
 
 Session SessionBuilder::finish(LoadReport report) {
     Session s;
-    s.rate_hz = check_time_base(time_, given_rate_hz_, report);
+    s.rate_hz = check_time_base(time_, given_rate_hz_, report, sensor_counts());
     if (!time_.empty()) {
         const double t0 = time_.front();
         for (auto& v : time_)
@@ -306,7 +364,21 @@ Session SessionBuilder::finish(LoadReport report) {
     return s;
 }
 
+const std::vector<double>* SessionBuilder::sensor_counts() const noexcept {
+    auto it = index_.find("count");
+    if (it == index_.end()) return nullptr;
+    const auto& v = channels_[it->second].values;
+    if (v.size() != time_.size() || v.size() < 2 ||
+        !std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }))
+        return nullptr;
+    return &v;
+}
+
 double SessionBuilder::counted_rate_hz() const noexcept {
+    if (const auto* c = sensor_counts()) {
+        const double span = time_.back() - time_.front(), counted = c->back() - c->front();
+        if (span > 0 && counted > 0) return counted / span;
+    }
     return counted_rate(time_);
 }
 

@@ -66,8 +66,9 @@ class SessionBuilder {
 
     // Fixes the nominal rate instead of measuring it (e.g. an assumed 40 Hz).
     void set_nominal_rate(double hz) noexcept { given_rate_hz_ = hz; }
-    // Samples per second over the span of the times so far, leaving out pauses longer than a
-    // second (0 with fewer than two samples).
+    // Samples per second over the span of the times so far: the sensor's counts over it when
+    // every sample has one (lost samples included), else the samples, leaving out pauses
+    // longer than a second (0 with fewer than two samples).
     double counted_rate_hz() const noexcept;
 
     // Moves the columns into a Session: time_s starts at 0 (first sample), rate_hz is the given
@@ -83,6 +84,8 @@ class SessionBuilder {
     // The channel of that name, created when new (filled with NaN for the rows so far unless
     // `fill` is false: then it is left empty for add_column()).
     std::size_t column(std::string_view name, bool fill = true);
+    // The "count" channel (the sensor's ",T" counter) when every row has one, else nullptr.
+    const std::vector<double>* sensor_counts() const noexcept;
     void set(std::size_t col, double v);
     void begin_row(double time_s);
 
@@ -138,6 +141,11 @@ class SessionBuilder {
 
 // The checks finish() runs, usable on any time column (seconds). Fills rate (if `given_hz` <= 0,
 // 1 / median positive dt; 0 when there is none), gaps, duplicates, non_monotonic and warnings.
-double check_time_base(const std::vector<double>& time_s, double given_hz, LoadReport& report);
+// With `counts` (the sensor's own sample counter, register 30's SerialCount, one per sample),
+// gaps, duplicates and steps back are the counter's: a host's receive bursts are no gaps, and
+// the samples missing are counted exactly; the pauses in the receive times are said apart; the
+// rate (when not given) is the counts over the time span.
+double check_time_base(const std::vector<double>& time_s, double given_hz, LoadReport& report,
+                       const std::vector<double>* counts = nullptr);
 
 }  // namespace imuwb::session
