@@ -42,6 +42,17 @@ std::vector<std::string> reg30Writes(PtyRig& rig) {
     return w;
 }
 
+// Opens the link on the rig and turns the ",T" serial count on (register 30); true when the
+// unit took it.
+bool streamWithSerialCount(Link& link, Recorder& rec, PtyRig& rig) {
+    if (!openAndStream(link, rec, rig.port())) return false;
+    DeviceConfig cfg;
+    cfg.serial_count = 1;
+    link.configure(cfg);
+    return waitUntil([&] { return rec.configs.size() >= 2; }, 8000) && rec.errors.empty() &&
+           rec.configs.back().serial_count.value_or(0) == 1;
+}
+
 }  // namespace
 
 TEST(LinkProtocolControl, SequenceGapsFromTheSerialCountEqualTheLinesTheUnitDropped) {
@@ -49,13 +60,7 @@ TEST(LinkProtocolControl, SequenceGapsFromTheSerialCountEqualTheLinesTheUnitDrop
     PtyRig rig("seqgaps", sim50("drop=0.05"));
     Link link(nullptr, fastOptions());
     Recorder rec(link);
-    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
-    DeviceConfig cfg;
-    cfg.serial_count = 1;
-    link.configure(cfg);
-    ASSERT_TRUE(waitUntil([&] { return rec.configs.size() >= 2; }, 8000)) << rec.errorText();
-    ASSERT_TRUE(rec.errors.empty()) << rec.errorText();
-    EXPECT_EQ(rec.configs.back().serial_count.value_or(0), 1);
+    ASSERT_TRUE(streamWithSerialCount(link, rec, rig)) << rec.errorText();
     spin(3000);  // ~150 lines at 50 Hz, ~7 of them dropped
     rig.dev->set_stalled(true);
     spin(300);
@@ -155,11 +160,7 @@ TEST(LinkProtocolControl, ARecordingWithTheSerialCountHasItsDroppedLinesAsItsOnl
     PtyRig rig("countgaps", sim50("drop=0.05"));
     Link link(nullptr, fastOptions());
     Recorder rec(link);
-    ASSERT_TRUE(openAndStream(link, rec, rig.port())) << rec.errorText();
-    DeviceConfig cfg;
-    cfg.serial_count = 1;
-    link.configure(cfg);
-    ASSERT_TRUE(waitUntil([&] { return rec.configs.size() >= 2; }, 8000)) << rec.errorText();
+    ASSERT_TRUE(streamWithSerialCount(link, rec, rig)) << rec.errorText();
     spin(300);  // every line from here on has its count
     const auto file = rig.dir / "countgaps.imuwb";
     link.startRecording(QString::fromStdString(file.string()));

@@ -220,6 +220,21 @@ static double counted_rate(const std::vector<double>& t) {
 
 namespace {
 
+// One step of a kind (a gap, a duplicate, a step back): counted, its index kept while few.
+void tally(std::uint64_t& count, std::vector<std::size_t>& first, std::size_t i) {
+    if (count++ < SessionBuilder::kMaxListedIndices) first.push_back(i);
+}
+
+// "<n><what><the first indices>" as a warning, when there were any.
+void warn_steps(LoadReport& report, std::uint64_t n, const std::string& what,
+                const std::vector<std::size_t>& first) {
+    if (!n) return;
+    std::ostringstream os;
+    os << n << what;
+    list_indices(os, first, n);
+    report.warnings.push_back(os.str());
+}
+
 // check_time_base with the sensor's counter (see builder.hpp).
 void check_counter(const std::vector<double>& t, const std::vector<double>& c, double nominal,
                    LoadReport& report) {
@@ -228,34 +243,22 @@ void check_counter(const std::vector<double>& t, const std::vector<double>& c, d
     for (std::size_t i = 1; i < c.size(); ++i) {
         const double d = c[i] - c[i - 1];
         if (d == 0) {
-            if (report.duplicates++ < SessionBuilder::kMaxListedIndices) dup_i.push_back(i);
+            tally(report.duplicates, dup_i, i);
         } else if (d < 0) {
-            if (report.non_monotonic++ < SessionBuilder::kMaxListedIndices) back_i.push_back(i);
+            tally(report.non_monotonic, back_i, i);
         } else if (d > 1) {
-            if (report.gaps++ < SessionBuilder::kMaxListedIndices) gap_i.push_back(i);
+            tally(report.gaps, gap_i, i);
             missing += static_cast<std::uint64_t>(d - 1);
         }
         if (nominal > 0 && t[i] - t[i - 1] > 1.5 * nominal) ++pauses;
     }
-    if (report.gaps) {
-        std::ostringstream os;
-        os << report.gaps << " gap(s) in the sensor's own sample count (" << missing
-           << " sample(s) missing) before sample(s) ";
-        list_indices(os, gap_i, report.gaps);
-        report.warnings.push_back(os.str());
-    }
-    if (report.duplicates) {
-        std::ostringstream os;
-        os << report.duplicates << " repeated sample count(s) at sample(s) ";
-        list_indices(os, dup_i, report.duplicates);
-        report.warnings.push_back(os.str());
-    }
-    if (report.non_monotonic) {
-        std::ostringstream os;
-        os << report.non_monotonic << " step(s) back in the sample count at sample(s) ";
-        list_indices(os, back_i, report.non_monotonic);
-        report.warnings.push_back(os.str());
-    }
+    warn_steps(report, report.gaps,
+               " gap(s) in the sensor's own sample count (" + std::to_string(missing) +
+                   " sample(s) missing) before sample(s) ",
+               gap_i);
+    warn_steps(report, report.duplicates, " repeated sample count(s) at sample(s) ", dup_i);
+    warn_steps(report, report.non_monotonic, " step(s) back in the sample count at sample(s) ",
+               back_i);
     if (pauses > report.gaps) {
         std::ostringstream os;
         os << "the receive times pause longer than 1.5 periods " << pauses
@@ -314,33 +317,19 @@ double check_time_base(const std::vector<double>& t, double given_hz, LoadReport
     }
     for (std::size_t i = 1; i < n; ++i) {
         const double d = t[i] - t[i - 1];
-        if (d == 0) {
-            if (report.duplicates++ < SessionBuilder::kMaxListedIndices) dup_i.push_back(i);
-        } else if (d < 0) {
-            if (report.non_monotonic++ < SessionBuilder::kMaxListedIndices) back_i.push_back(i);
-        } else if (nominal > 0 && d > 1.5 * nominal) {
-            if (report.gaps++ < SessionBuilder::kMaxListedIndices) gap_i.push_back(i);
-        }
+        if (d == 0)
+            tally(report.duplicates, dup_i, i);
+        else if (d < 0)
+            tally(report.non_monotonic, back_i, i);
+        else if (nominal > 0 && d > 1.5 * nominal)
+            tally(report.gaps, gap_i, i);
     }
-    if (report.gaps) {
-        std::ostringstream os;
-        os << report.gaps << " gap(s) longer than 1.5 nominal periods (" << nominal
-           << " s) before sample(s) ";
-        list_indices(os, gap_i, report.gaps);
-        report.warnings.push_back(os.str());
-    }
-    if (report.duplicates) {
-        std::ostringstream os;
-        os << report.duplicates << " duplicate timestamp(s) (dt == 0) at sample(s) ";
-        list_indices(os, dup_i, report.duplicates);
-        report.warnings.push_back(os.str());
-    }
-    if (report.non_monotonic) {
-        std::ostringstream os;
-        os << report.non_monotonic << " non-monotonic timestamp(s) (dt < 0) at sample(s) ";
-        list_indices(os, back_i, report.non_monotonic);
-        report.warnings.push_back(os.str());
-    }
+    std::ostringstream gap_what;
+    gap_what << " gap(s) longer than 1.5 nominal periods (" << nominal << " s) before sample(s) ";
+    warn_steps(report, report.gaps, gap_what.str(), gap_i);
+    warn_steps(report, report.duplicates, " duplicate timestamp(s) (dt == 0) at sample(s) ", dup_i);
+    warn_steps(report, report.non_monotonic, " non-monotonic timestamp(s) (dt < 0) at sample(s) ",
+               back_i);
     return rate;
 }
 
