@@ -1,10 +1,12 @@
 // imuwb calibrate mag FILE [--planar] [--field-gauss F | --field-ut F] [--range T0:T1] [--out J]
+// imuwb calibrate apply CAL.json --port P [...] (cmd_calibrate_apply.cpp)
 #include <fstream>
 #include <ostream>
 #include <stdexcept>
 
 #include <Eigen/Core>
 
+#include "calibrate_cmds.hpp"
 #include "cmd_decls.hpp"
 #include "imuwb/calib/magnetometer.hpp"
 #include "session_input.hpp"
@@ -14,6 +16,10 @@ namespace imuwb::cli {
 const char* const kCalibrateUsage =
     "Usage: imuwb calibrate mag FILE [--planar] [--field-gauss F | --field-ut F] [--range T0:T1]\n"
     "                           [--out cal.json] [--json] [input options]\n"
+    "       imuwb calibrate apply cal.json --port P [--baud B] [--save] [--on-top | --replace]\n"
+    "       imuwb calibrate apply cal.json --port P --rollback [--save]\n"
+    "       imuwb calibrate temp FILE [--binning temperature|time] [--bin-width C] [--window S]\n"
+    "                           [--max-order N] [--range T0:T1] [--out cal.json] [--table F.csv]\n"
     "\n"
     "Magnetometer hard and soft iron, in the VN-100's convention M' = C (M - B) (register 23,\n"
     "Gauss), from a recording in which the unit turned:\n"
@@ -29,16 +35,42 @@ const char* const kCalibrateUsage =
     "  --field-ut F      the same in microtesla (default: the fitted radius)\n"
     "  --out FILE        the calibration as JSON (with the register 23 command)\n"
     "  --json            print the JSON instead of the text\n"
+    "\n"
+    "apply writes the file's registers to the unit the safe way: async output paused, each\n"
+    "register read first (what it held goes into the file, under \"applied\"), written, read\n"
+    "back and compared to the printed precision (a mismatch writes the old values back), then\n"
+    "$VNWNV only with --save. A unit whose register is not identity/zero needs --on-top (the\n"
+    "recording went through it: C = C_fit C_old, B = B_old + C_old^-1 B_fit) or --replace.\n"
+    "--rollback writes back what the unit held before the last apply.\n"
+    "\n"
+    "temp fits each gyro and accelerometer axis' bias against temperature in a static warm-up\n"
+    "record ($VNIMU or binary with Temp): bin means (0.25 degC, or --binning time windows of\n"
+    "--window S) by weighted least squares, the order (0 to --max-order, 3) chosen by nested\n"
+    "F-tests at 1 %, never more than the swing supports; compensation holds the edge value\n"
+    "outside the calibrated range. --table writes the coefficients as CSV (the columns of\n"
+    "PX4's X0..X3, TREF, TMIN, TMAX). The unit's registers have no temperature term: this\n"
+    "model is applied on the host.\n"
     "\n" IMUWB_INPUT_HELP;
 
 int cmd_calibrate(const std::vector<std::string>& argv, Io& io) {
+    for (const auto& a : argv) {
+        if (a.starts_with("-")) continue;
+        if (a == "apply") return calibrate_apply(argv, io);
+        if (a == "temp") return calibrate_temp(argv, io);
+        break;
+    }
+    return calibrate_mag(argv, io);
+}
+
+int calibrate_mag(const std::vector<std::string>& argv, Io& io) {
     Args args(argv, {"planar", "json"});
     std::set<std::string> known = kInputOptions;
     known.insert({"planar", "field-gauss", "field-ut", "out", "json"});
     args.allow_only(known);
     const auto& pos = args.positional();
     if (pos.size() != 2 || pos[0] != "mag")
-        throw std::invalid_argument("expects 'mag FILE' (imuwb calibrate mag FILE ...)");
+        throw std::invalid_argument(
+            "expects 'mag FILE' or 'apply CAL.json' (imuwb calibrate mag FILE ...)");
     calib::MagFitOptions o;
     o.planar = args.flag("planar");
     if (auto g = args.number("field-gauss")) o.field_gauss = *g;

@@ -1,7 +1,7 @@
 # The virtual VN-100: device model, noise model, offline sessions (core only, no Qt); then the
 # pseudo-terminal device and `imuwb simulate` (worker threads: label threads).
 imuwb_add_test(NAME test_sim
-  SOURCES test_device_commands.cpp test_device_output.cpp test_noise_generator.cpp
+  SOURCES test_device_commands.cpp test_device_compensation.cpp test_device_output.cpp test_noise_generator.cpp
           test_offline_session.cpp test_noise_recovery.cpp
   LIBS imuwb_sim imuwb_analysis imuwb_session imuwb_noise
   LABEL sim

@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
+#include "imuwb/calib/registers.hpp"
 #include "imuwb/protocol/commands.hpp"
 
 namespace imuwb::calib {
@@ -375,6 +376,13 @@ nlohmann::json to_json(const MagCalibration& c) {
     }
     j["notes"] = c.notes;
     j["register23"] = register23_command(c);
+    protocol::Compensation reg;
+    for (int i = 0; i < 3; ++i) {
+        for (int k = 0; k < 3; ++k)
+            reg.c[static_cast<std::size_t>(3 * i + k)] = c.matrix(i, k);
+        reg.b[static_cast<std::size_t>(i)] = c.offset(i);
+    }
+    j["registers"] = registers_json({{protocol::reg::MagCompensation, reg}});
     return j;
 }
 

@@ -36,6 +36,12 @@ Link::Link(QObject* parent, LinkOptions options)
         worker_, &Worker::configured, worker_,
         [this](const DeviceConfig& c) { toLink([c](Link& l) { emit l.configured(c); }); }, direct);
     connect(
+        worker_, &Worker::compensationDone, worker_,
+        [this](const CompensationReport& r) {
+            toLink([r](Link& l) { emit l.compensationDone(r); });
+        },
+        direct);
+    connect(
         worker_, &Worker::errorOccurred, worker_,
         [this](const LinkError& e) { toLink([e](Link& l) { emit l.errorOccurred(e); }); }, direct);
     connect(
@@ -95,6 +101,10 @@ void Link::close() {
 
 void Link::configure(const DeviceConfig& config) {
     if (!shut_down_) post([config](Worker& w) { w.configure(config); });
+}
+
+void Link::writeCompensation(const CompensationRequest& request) {
+    if (!shut_down_) post([request](Worker& w) { w.writeCompensation(request); });
 }
 
 void Link::startRecording(const QString& path, const QString& notes, bool replace) {

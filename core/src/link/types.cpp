@@ -56,6 +56,8 @@ void registerLinkMetaTypes() {
         qRegisterMetaType<Health>("imuwb::link::Health");
         qRegisterMetaType<LinkState>("imuwb::link::LinkState");
         qRegisterMetaType<LinkError>("imuwb::link::LinkError");
+        qRegisterMetaType<CompensationRequest>("imuwb::link::CompensationRequest");
+        qRegisterMetaType<CompensationReport>("imuwb::link::CompensationReport");
     });
 }
 

@@ -47,6 +47,7 @@ class Worker : public QObject {
     void open(const QString& port, std::optional<std::uint32_t> baud);
     void close();
     void configure(const DeviceConfig& config);
+    void writeCompensation(const CompensationRequest& request);
     void startRecording(const QString& path, const QString& notes, bool replace);
     void stopRecording();
     void setAutoReconnect(bool on) { auto_reconnect_ = on; }
@@ -56,6 +57,7 @@ class Worker : public QObject {
     void stateChanged(imuwb::link::LinkState state);
     void identified(imuwb::link::DeviceIdentity identity);
     void configured(imuwb::link::DeviceConfig config);
+    void compensationDone(imuwb::link::CompensationReport report);
     void errorOccurred(imuwb::link::LinkError error);
     void warning(QString message);
     void healthUpdated(imuwb::link::Health health);
@@ -111,6 +113,10 @@ class Worker : public QObject {
     void handlePortLost();
     void setState(LinkState s);
     void fail(const LinkError& e);
+
+    // --- compensation registers (worker_compensation.cpp) ---
+    std::optional<protocol::Compensation> readCompensation(int reg, QString& why);
+    bool transactCompensation(const CompensationRequest& req, CompensationReport& rep);
 
     // --- configuration (worker_configure.cpp) ---
     bool applyConfig(const DeviceConfig& config, DeviceConfig& applied);

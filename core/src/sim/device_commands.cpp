@@ -1,6 +1,7 @@
 // VirtualVn100: receiving and executing host commands (vectornav-protocol.md sections 2-4).
 #include <bit>
 #include <cctype>
+#include <cstdio>
 
 #include "ascii_format.hpp"
 #include "device_impl.hpp"
@@ -173,7 +174,36 @@ void VirtualVn100::Impl::execute(std::string_view body) {
 protocol::Sample VirtualVn100::Impl::poll_sample() {
     const double dt = last_poll > 0 ? static_cast<double>(now - last_poll) * 1e-9 : 1.0 / 40.0;
     last_poll = now;
-    return poll_bank->sample(now, dt > 0 ? dt : 1.0 / 800.0);
+    protocol::Sample s = poll_bank->sample(now, dt > 0 ? dt : 1.0 / 800.0);
+    compensate(s);
+    return s;
+}
+
+std::size_t compensation_slot(int reg) noexcept {
+    return reg == protocol::reg::MagCompensation     ? kMagComp
+           : reg == protocol::reg::AccelCompensation ? kAccelComp
+                                                     : kGyroComp;
+}
+
+void VirtualVn100::Impl::compensate(protocol::Sample& s) const {
+    const auto apply = [](const protocol::Compensation& c, Eigen::Vector3d v) {
+        if (c.is_identity()) return v;
+        Eigen::Vector3d d = v - Eigen::Vector3d(c.b[0], c.b[1], c.b[2]);
+        Eigen::Vector3d r3;
+        for (int r = 0; r < 3; ++r)
+            r3[r] = c.c[static_cast<std::size_t>(3 * r)] * d[0] +
+                    c.c[static_cast<std::size_t>(3 * r + 1)] * d[1] +
+                    c.c[static_cast<std::size_t>(3 * r + 2)] * d[2];
+        return r3;
+    };
+    constexpr double kGaussPerTesla = 1e4;
+    s.mag_T = apply(cur.comp[kMagComp], s.mag_T * kGaussPerTesla) / kGaussPerTesla;
+    const Eigen::Vector3d accel = apply(cur.comp[kAccelComp], s.accel);
+    s.lin_accel += accel - s.accel;
+    s.accel = accel;
+    s.gyro = apply(cur.comp[kGyroComp], s.gyro);
+    s.delta_theta = s.gyro * s.dt;
+    s.delta_vel = s.accel * s.dt;
 }
 
 void VirtualVn100::Impl::read_register(const std::vector<std::string_view>& tok) {
@@ -222,6 +252,21 @@ void VirtualVn100::Impl::read_register(const std::vector<std::string_view>& tok)
             values = protocol::format_binary_output(
                 cur.binary[static_cast<std::size_t>(id - protocol::reg::BinaryOutput1)]);
             break;
+        case protocol::reg::MagCompensation:
+        case protocol::reg::AccelCompensation:
+        case protocol::reg::GyroCompensation: {
+            // As the firmware prints its floats: signed, fixed decimals.
+            const auto& c = cur.comp[compensation_slot(id)];
+            std::string v;
+            char buf[32];
+            for (std::size_t i = 0; i < 12; ++i) {
+                std::snprintf(buf, sizeof buf, "%s%+.6f", i ? "," : "",
+                              i < 9 ? c.c[i] : c.b[i - 9]);
+                v += buf;
+            }
+            values = v;
+            break;
+        }
         default: {
             const auto kind = measurement_register(id);
             if (kind == MessageKind::Unknown) return send_error(kInvalidRegister);
@@ -314,6 +359,20 @@ void VirtualVn100::Impl::write_register(std::string_view body,
                     return send_error(kInvalidParam);
             }
             next.binary[static_cast<std::size_t>(id - protocol::reg::BinaryOutput1)] = c;
+            break;
+        }
+        case protocol::reg::MagCompensation:
+        case protocol::reg::AccelCompensation:
+        case protocol::reg::GyroCompensation: {
+            if (n < 12) return send_error(kNotEnoughParams);
+            if (n > 12) return send_error(kTooManyParams);
+            protocol::Compensation c;
+            if (!protocol::parse_compensation(values, c)) return send_error(kInvalidParam);
+            for (auto& v : c.c)
+                v = static_cast<double>(static_cast<float>(v));
+            for (auto& v : c.b)
+                v = static_cast<double>(static_cast<float>(v));
+            next.comp[compensation_slot(id)] = c;
             break;
         }
         default:

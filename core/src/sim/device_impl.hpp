@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "imuwb/protocol/binary.hpp"
+#include "imuwb/protocol/compensation.hpp"
 #include "imuwb/protocol/registers.hpp"
 #include "imuwb/sim/virtual_vn100.hpp"
 #include "sensor_bank.hpp"
@@ -25,7 +26,13 @@ struct DeviceSettings {
     std::uint32_t adof = 40;
     protocol::CommProtocolControl comm;  // factory: 0,0,0,0,1,0,1
     std::array<protocol::BinaryOutputConfig, 3> binary{};
+    // Registers 23, 25, 84 (kMagComp, kAccelComp, kGyroComp), held in single precision as the
+    // unit's floats are; factory: identity and zero.
+    std::array<protocol::Compensation, 3> comp{};
 };
+inline constexpr std::size_t kMagComp = 0, kAccelComp = 1, kGyroComp = 2;
+// The comp[] slot of a compensation register (23, 25, 84).
+std::size_t compensation_slot(int reg) noexcept;
 
 struct OutChunk {
     std::int64_t t_ns = 0;   // simulated time the last byte left the device
@@ -121,6 +128,9 @@ struct VirtualVn100::Impl {
     std::size_t async_line_bytes(std::uint32_t ador,
                                  const protocol::CommProtocolControl& comm) const;
     protocol::Sample poll_sample();
+    // Registers 23/25/84 applied to a sample (output = C (measured - B), the mag in Gauss): to
+    // every output, since VNSDK documents that even UncompMag carries register 23.
+    void compensate(protocol::Sample& s) const;
 };
 
 // The binary selection of a register 75-77 configuration.

@@ -53,11 +53,8 @@ void fill_sensor(std::array<AxisNoise, 3>& axes, const noise::SensorSpec* s) {
 }
 
 nlohmann::json axis_json(const AxisNoise& a) {
-    return {{"N", a.white},
-            {"B", a.bias_instability},
-            {"K", a.rate_random_walk},
-            {"Q", a.quantization},
-            {"bias", a.bias}};
+    return {{"N", a.white},        {"B", a.bias_instability}, {"K", a.rate_random_walk},
+            {"Q", a.quantization}, {"bias", a.bias},          {"tc", a.tempco}};
 }
 
 double number_at(const nlohmann::json& j, const std::string& key, const std::string& path) {
@@ -83,6 +80,7 @@ void axes_from_json(std::array<AxisNoise, 3>& axes, const nlohmann::json& j,
         axes[i].rate_random_walk = number_at(arr[i], "K", path);
         axes[i].quantization = number_at(arr[i], "Q", path);
         axes[i].bias = number_at(arr[i], "bias", path);
+        axes[i].tempco = number_at(arr[i], "tc", path);
     }
 }
 
@@ -100,10 +98,18 @@ double* axis_term(AxisNoise& a, std::string_view term) {
     if (term == "K" || term == "rate_random_walk") return &a.rate_random_walk;
     if (term == "Q" || term == "quantization") return &a.quantization;
     if (term == "bias") return &a.bias;
+    if (term == "tc" || term == "tempco") return &a.tempco;
     return nullptr;
 }
 
 }  // namespace
+
+double true_temperature(const NoiseModel& m, double t_s) noexcept {
+    double t = m.temperature_C + m.temperature_drift_C_per_h * t_s / 3600.0;
+    if (m.temperature_warmup_C != 0.0 && m.temperature_warmup_tau_s > 0)
+        t += m.temperature_warmup_C * (1.0 - std::exp(-t_s / m.temperature_warmup_tau_s));
+    return t;
+}
 
 NoiseModel default_vn100_model() {
     // The figures of resources/datasheets/vn100.json (vectornav-protocol.md section 6).
@@ -172,22 +178,36 @@ nlohmann::json to_json(const NoiseModel& m) {
     j["gravity_m_s2"] = m.gravity_m_s2;
     j["temperature_C"] = m.temperature_C;
     j["temperature_drift_C_per_h"] = m.temperature_drift_C_per_h;
-    j["units"] = {
-        {"gyro",
-         {{"N", "rad/s/sqrt(Hz)"},
-          {"B", "rad/s"},
-          {"K", "rad/s^2/sqrt(Hz)"},
-          {"Q", "rad"},
-          {"bias", "rad/s"}}},
-        {"accel",
-         {{"N", "m/s^2/sqrt(Hz)"},
-          {"B", "m/s^2"},
-          {"K", "m/s^3/sqrt(Hz)"},
-          {"Q", "m/s"},
-          {"bias", "m/s^2"}}},
-        {"mag",
-         {{"N", "T/sqrt(Hz)"}, {"B", "T"}, {"K", "T/s/sqrt(Hz)"}, {"Q", "T*s"}, {"bias", "T"}}},
-        {"B_convention", "IEEE 952: Allan floor = 0.664 B"}};
+    j["temperature_warmup_C"] = m.temperature_warmup_C;
+    j["temperature_warmup_tau_s"] = m.temperature_warmup_tau_s;
+    j["tumble_deg_s"] = m.tumble_deg_s;
+    j["mag_hard_iron_T"] = {m.mag_hard_iron_T.x(), m.mag_hard_iron_T.y(), m.mag_hard_iron_T.z()};
+    j["mag_soft_iron"] = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r)
+        j["mag_soft_iron"].push_back(
+            {m.mag_soft_iron(r, 0), m.mag_soft_iron(r, 1), m.mag_soft_iron(r, 2)});
+    j["units"] = {{"gyro",
+                   {{"N", "rad/s/sqrt(Hz)"},
+                    {"B", "rad/s"},
+                    {"K", "rad/s^2/sqrt(Hz)"},
+                    {"Q", "rad"},
+                    {"bias", "rad/s"},
+                    {"tc", "rad/s/degC"}}},
+                  {"accel",
+                   {{"N", "m/s^2/sqrt(Hz)"},
+                    {"B", "m/s^2"},
+                    {"K", "m/s^3/sqrt(Hz)"},
+                    {"Q", "m/s"},
+                    {"bias", "m/s^2"},
+                    {"tc", "m/s^2/degC"}}},
+                  {"mag",
+                   {{"N", "T/sqrt(Hz)"},
+                    {"B", "T"},
+                    {"K", "T/s/sqrt(Hz)"},
+                    {"Q", "T*s"},
+                    {"bias", "T"},
+                    {"tc", "T/degC"}}},
+                  {"B_convention", "IEEE 952: Allan floor = 0.664 B"}};
     return j;
 }
 
@@ -210,6 +230,33 @@ NoiseModel noise_model_from_json(const nlohmann::json& j) {
     if (j.contains("gravity_m_s2")) m.gravity_m_s2 = number_at(j, "gravity_m_s2", "");
     if (j.contains("temperature_C")) m.temperature_C = number_at(j, "temperature_C", "");
     m.temperature_drift_C_per_h = number_at(j, "temperature_drift_C_per_h", "");
+    m.temperature_warmup_C = number_at(j, "temperature_warmup_C", "");
+    if (j.contains("temperature_warmup_tau_s"))
+        m.temperature_warmup_tau_s = number_at(j, "temperature_warmup_tau_s", "");
+    m.tumble_deg_s = number_at(j, "tumble_deg_s", "");
+    if (j.contains("mag_hard_iron_T")) {
+        const auto& f = j.at("mag_hard_iron_T");
+        if (!f.is_array() || f.size() != 3 || !f[0].is_number() || !f[1].is_number() ||
+            !f[2].is_number())
+            throw std::invalid_argument("noise model: /mag_hard_iron_T: expected 3 numbers");
+        m.mag_hard_iron_T = {f[0].get<double>(), f[1].get<double>(), f[2].get<double>()};
+    }
+    if (j.contains("mag_soft_iron")) {
+        const auto& f = j.at("mag_soft_iron");
+        const auto bad = [] {
+            return std::invalid_argument(
+                "noise model: /mag_soft_iron: expected 3 rows of 3 numbers");
+        };
+        if (!f.is_array() || f.size() != 3) throw bad();
+        for (std::size_t r = 0; r < 3; ++r) {
+            if (!f[r].is_array() || f[r].size() != 3) throw bad();
+            for (std::size_t c = 0; c < 3; ++c) {
+                if (!f[r][c].is_number()) throw bad();
+                m.mag_soft_iron(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+                    f[r][c].get<double>();
+            }
+        }
+    }
     return m;
 }
 
@@ -243,6 +290,26 @@ void apply_overrides(NoiseModel& m, std::string_view spec) {
             m.temperature_C = value;
         } else if (key == "temp_drift") {
             m.temperature_drift_C_per_h = value;
+        } else if (key == "warmup") {
+            m.temperature_warmup_C = value;
+        } else if (key == "warmup_tau") {
+            if (!(value > 0))
+                throw std::invalid_argument("noise override '" + std::string(token) +
+                                            "': warmup_tau must be > 0 s");
+            m.temperature_warmup_tau_s = value;
+        } else if (key == "tumble") {
+            if (value < 0)
+                throw std::invalid_argument("noise override '" + std::string(token) +
+                                            "': tumble is a rate >= 0 deg/s");
+            m.tumble_deg_s = value;
+        } else if (key.size() == 9 && key.starts_with("hard_") && key.ends_with("_uT") &&
+                   key[5] >= 'x' && key[5] <= 'z') {
+            m.mag_hard_iron_T[key[5] - 'x'] = value * 1e-6;
+        } else if (key.size() == 7 && key.starts_with("soft_") && key[5] >= 'x' && key[5] <= 'z' &&
+                   key[6] >= 'x' && key[6] <= 'z') {
+            const int r = key[5] - 'x', c = key[6] - 'x';
+            m.mag_soft_iron(r, c) = value;
+            m.mag_soft_iron(c, r) = value;
         } else if (key == "field_n" || key == "field_e" || key == "field_d") {
             m.earth_field_ned_T[key == "field_n" ? 0 : key == "field_e" ? 1 : 2] = value;
         } else {
@@ -251,7 +318,8 @@ void apply_overrides(NoiseModel& m, std::string_view spec) {
                 throw std::invalid_argument(
                     "noise override '" + std::string(token) +
                     "': unknown key (expected SENSOR.TERM, roll_deg, pitch_deg, yaw_deg, temp, "
-                    "temp_drift, field_n, field_e or field_d)");
+                    "temp_drift, warmup, warmup_tau, tumble, hard_x_uT, soft_xy, field_n, "
+                    "field_e or field_d)");
             std::string_view sensor = key.substr(0, dot);
             const std::string_view term = key.substr(dot + 1);
             int axis = -1;
@@ -268,8 +336,8 @@ void apply_overrides(NoiseModel& m, std::string_view spec) {
                                                                  : nullptr;
             if (!axes || !axis_term((*axes)[0], term))
                 throw std::invalid_argument("noise override '" + std::string(token) +
-                                            "': expected gyro|accel|mag[_x|_y|_z].N|B|K|Q|bias");
-            if (term != "bias" && value < 0)
+                                            "': expected gyro|accel|mag[_x|_y|_z].N|B|K|Q|bias|tc");
+            if (term != "bias" && term != "tc" && term != "tempco" && value < 0)
                 throw std::invalid_argument("noise override '" + std::string(token) +
                                             "': a noise term cannot be negative");
             for (int i = 0; i < 3; ++i)

@@ -1,6 +1,7 @@
 // The stationary signal and its noise (sensor_bank.hpp).
 #include "sensor_bank.hpp"
 
+#include <cmath>
 #include <numbers>
 
 namespace imuwb::sim::detail {
@@ -12,19 +13,55 @@ std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) noexcept {
     return z ^ (z >> 31);
 }
 
-Truth truth_of(const NoiseModel& m) {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Eigen::Vector3d ypr_at(const NoiseModel& m, double t_s) {
+    const double w = m.tumble_deg_s * kDeg;  // rad/s of the yaw turn
+    return {m.yaw_rad + w * t_s, m.pitch_rad + 75.0 * kDeg * std::sin(w * t_s / 2.7),
+            m.roll_rad + w * t_s / 1.9};
+}
+
+Truth truth_for(const NoiseModel& m, const Eigen::Vector3d& ypr) {
     Truth t;
-    t.ypr_rad = {m.yaw_rad, m.pitch_rad, m.roll_rad};
+    t.ypr_rad = {std::remainder(ypr[0], 2.0 * std::numbers::pi), ypr[1], ypr[2]};
     t.q_nb = protocol::quat_from_ypr(t.ypr_rad);
     const Eigen::Matrix3d r_bn = t.q_nb.toRotationMatrix().transpose();  // NED -> body
     // At rest the accelerometer measures the reaction to gravity: -g along NED down.
     t.specific_force = r_bn * Eigen::Vector3d(0.0, 0.0, -m.gravity_m_s2);
-    t.mag_T = r_bn * m.earth_field_ned_T;
+    t.mag_T = m.mag_soft_iron * (r_bn * m.earth_field_ned_T) + m.mag_hard_iron_T;
+    return t;
+}
+
+}  // namespace
+
+Truth truth_of(const NoiseModel& m) {
+    return truth_for(m, ypr_at(m, 0.0));
+}
+
+Truth truth_at(const NoiseModel& m, double t_s) {
+    if (m.tumble_deg_s == 0.0) return truth_of(m);
+    Truth t = truth_for(m, ypr_at(m, t_s));
+    // The body rate from the attitude a millisecond either side (central difference of the
+    // quaternion: error O(h^2), far below any gyro noise).
+    constexpr double h = 1e-3;
+    const Eigen::Quaterniond a = protocol::quat_from_ypr(ypr_at(m, t_s - h / 2));
+    const Eigen::Quaterniond b = protocol::quat_from_ypr(ypr_at(m, t_s + h / 2));
+    Eigen::Quaterniond d = a.conjugate() * b;  // body rotation over h, in the body frame
+    if (d.w() < 0) d.coeffs() = -d.coeffs();
+    const Eigen::Vector3d v = d.vec();
+    const double n = v.norm();
+    t.rate_rad_s =
+        n > 0 ? Eigen::Vector3d(v * (2.0 * std::atan2(n, d.w()) / n / h)) : Eigen::Vector3d::Zero();
     return t;
 }
 
 SensorBank::SensorBank(const NoiseModel& model, double rate_hz, std::uint64_t seed)
-    : model_(model), truth_(truth_of(model)), jitter_(mix_seed(seed, 100)) {
+    : model_(model),
+      truth_(truth_of(model)),
+      moving_(model.tumble_deg_s != 0.0),
+      jitter_(mix_seed(seed, 100)) {
     for (std::size_t i = 0; i < 3; ++i) {
         gen_[i] = std::make_unique<NoiseGenerator>(model.gyro[i], rate_hz, mix_seed(seed, i));
         gen_[3 + i] =
@@ -37,22 +74,24 @@ SensorBank::SensorBank(const NoiseModel& model, double rate_hz, std::uint64_t se
 protocol::Sample SensorBank::sample(std::int64_t t_ns, double dt_s) {
     using namespace protocol;
     Sample s;
+    const double t_s = static_cast<double>(t_ns) * 1e-9;
+    if (moving_) truth_ = truth_at(model_, t_s);
+    const double temp = true_temperature(model_, t_s);
+    const double dtemp = temp - model_.temperature_C;  // what the bias tempco acts on
     for (int i = 0; i < 3; ++i) {
         const auto u = static_cast<std::size_t>(i);
-        s.gyro[i] = gen_[u]->next_dt(dt_s, 0.0);
-        s.accel[i] = gen_[3 + u]->next_dt(dt_s, truth_.specific_force[i]);
-        s.mag_T[i] = gen_[6 + u]->next_dt(dt_s, truth_.mag_T[i]);
+        s.gyro[i] = gen_[u]->next_dt(dt_s, truth_.rate_rad_s[i] + model_.gyro[u].tempco * dtemp);
+        s.accel[i] =
+            gen_[3 + u]->next_dt(dt_s, truth_.specific_force[i] + model_.accel[u].tempco * dtemp);
+        s.mag_T[i] = gen_[6 + u]->next_dt(dt_s, truth_.mag_T[i] + model_.mag[u].tempco * dtemp);
     }
     // The attitude filter's output jitters a little around the truth (0.005 deg pitch/roll,
     // 0.02 deg heading).
-    constexpr double kDeg = std::numbers::pi / 180.0;
     s.ypr_rad = truth_.ypr_rad + Eigen::Vector3d(0.02 * kDeg * jitter_.normal(),
                                                  0.005 * kDeg * jitter_.normal(),
                                                  0.005 * kDeg * jitter_.normal());
     s.quat = quat_from_ypr(s.ypr_rad);
-    const double t_s = static_cast<double>(t_ns) * 1e-9;
-    s.temperature_C = model_.temperature_C + model_.temperature_drift_C_per_h * t_s / 3600.0 +
-                      0.02 * jitter_.normal();
+    s.temperature_C = temp + 0.02 * jitter_.normal();
     s.pressure_Pa = 101325.0 + 3.0 * jitter_.normal();
     s.lin_accel = s.accel - truth_.specific_force;
     s.dt = dt_s;

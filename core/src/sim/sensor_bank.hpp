@@ -16,10 +16,14 @@ std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) noexcept;
 struct Truth {
     Eigen::Quaterniond q_nb;  // body to NED
     Eigen::Vector3d ypr_rad;
-    Eigen::Vector3d specific_force;  // body, m/s^2
-    Eigen::Vector3d mag_T;           // body
+    Eigen::Vector3d specific_force;                        // body, m/s^2
+    Eigen::Vector3d mag_T;                                 // body, as the sensor measures it (raw)
+    Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();  // body angular rate
 };
+// At rest (t = 0 of a tumble).
 Truth truth_of(const NoiseModel& m);
+// At t seconds: the tumble's attitude and body rate (sim/noise_model.hpp), else truth_of(m).
+Truth truth_at(const NoiseModel& m, double t_s);
 
 // Nine noise generators (gyro, accel, mag x y z) plus attitude, temperature and pressure jitter.
 class SensorBank {
@@ -31,6 +35,7 @@ class SensorBank {
   private:
     NoiseModel model_;
     Truth truth_;
+    bool moving_ = false;
     std::array<std::unique_ptr<NoiseGenerator>, 9> gen_;
     Rng jitter_;
 };

@@ -213,7 +213,8 @@ void VirtualVn100::Impl::tick_async() {
     const double dt = last_async > 0 ? static_cast<double>(now - last_async) * 1e-9
                                      : 1.0 / static_cast<double>(cur.adof);
     last_async = now;
-    const protocol::Sample s = async_bank->sample(now, dt);
+    protocol::Sample s = async_bank->sample(now, dt);
+    compensate(s);
     std::string body = "VN";
     body += info->header + 2;
     body.push_back(',');
@@ -243,8 +244,9 @@ void VirtualVn100::Impl::tick_binary(std::size_t i) {
     const double dt = last_binary[i] > 0 ? static_cast<double>(now - last_binary[i]) * 1e-9
                                          : static_cast<double>(binary_period(cfg)) * 1e-9;
     last_binary[i] = now;
-    auto packet =
-        protocol::encode_binary_packet(selection_of(cfg), binary_bank[i]->sample(now, dt));
+    protocol::Sample s = binary_bank[i]->sample(now, dt);
+    compensate(s);
+    auto packet = protocol::encode_binary_packet(selection_of(cfg), s);
     if (packet.empty()) return;
     const auto faults = draw_frame_faults(true);
     if (!faults) return;
@@ -407,6 +409,11 @@ bool VirtualVn100::async_paused() const noexcept {
 protocol::ChecksumMode VirtualVn100::output_checksum() const noexcept {
     return impl_->checksum_mode();
 }
+protocol::Compensation VirtualVn100::compensation(int reg) const noexcept {
+    if (!protocol::is_compensation_register(reg)) return {};
+    return impl_->cur.comp[compensation_slot(reg)];
+}
+
 protocol::CommProtocolControl VirtualVn100::protocol_control() const noexcept {
     return impl_->cur.comm;
 }

@@ -80,6 +80,9 @@ class Link : public QObject {
     void open(const QString& port, std::optional<std::uint32_t> baud = std::nullopt);
     void close();
     void configure(const imuwb::link::DeviceConfig& config);
+    // Reads (and, with a value, writes) a compensation register the safe way (types.hpp,
+    // CompensationRequest) -> compensationDone(). Needs a streaming link to a unit that answers.
+    void writeCompensation(const imuwb::link::CompensationRequest& request);
     // Starts writing a session file (the device identity and configuration go into its header).
     // An existing file is never replaced unless `replace` (errorOccurred(Recording) instead).
     void startRecording(const QString& path, const QString& notes = {}, bool replace = false);
@@ -101,6 +104,7 @@ class Link : public QObject {
     void stateChanged(imuwb::link::LinkState state);
     void identified(imuwb::link::DeviceIdentity identity);
     void configured(imuwb::link::DeviceConfig config);
+    void compensationDone(imuwb::link::CompensationReport report);
     void errorOccurred(imuwb::link::LinkError error);
     void warning(QString message);
     void healthUpdated(imuwb::link::Health health);

@@ -13,6 +13,7 @@
 #include <QString>
 
 #include "imuwb/protocol/checksum.hpp"
+#include "imuwb/protocol/compensation.hpp"
 #include "imuwb/protocol/registers.hpp"
 #include "imuwb/protocol/sample.hpp"
 
@@ -63,6 +64,27 @@ struct DeviceConfig {
     // Register 30 SerialCount: 0 off; otherwise the unit appends ",T<count>" to each async line,
     // and the link counts the missing counts as sequence gaps (Health::sequence_gaps).
     std::optional<std::uint8_t> serial_count;
+};
+
+// A calibration written to registers 23, 25 or 84 (Link::writeCompensation), the safe way
+// (sensor-calibration.md 1.5): async output paused, the register read first (kept, so that it can
+// be rolled back), the new values written and read back and compared to the printed precision;
+// a unit that answers something else gets its old values back. $VNWNV only when asked and only
+// after the read-back matched. `value` nullopt: read only.
+struct CompensationRequest {
+    int reg = protocol::reg::MagCompensation;
+    std::optional<protocol::Compensation> value;
+    bool save_to_flash = false;
+};
+struct CompensationReport {
+    int reg = protocol::reg::MagCompensation;
+    bool ok = false;
+    std::optional<protocol::Compensation> before;    // what the unit held first
+    std::optional<protocol::Compensation> written;   // what was sent
+    std::optional<protocol::Compensation> readback;  // what it answered after the write
+    bool saved = false;                              // $VNWNV done
+    bool restored = false;  // the read-back differed: the old values were written back
+    QString message;        // what went wrong (empty when ok)
 };
 
 // Live counters, emitted about twice a second.
@@ -121,3 +143,5 @@ Q_DECLARE_METATYPE(imuwb::link::DeviceConfig)
 Q_DECLARE_METATYPE(imuwb::link::Health)
 Q_DECLARE_METATYPE(imuwb::link::LinkState)
 Q_DECLARE_METATYPE(imuwb::link::LinkError)
+Q_DECLARE_METATYPE(imuwb::link::CompensationRequest)
+Q_DECLARE_METATYPE(imuwb::link::CompensationReport)

@@ -44,6 +44,7 @@ struct AxisNoise {
     double rate_random_walk = 0.0;  // K
     double quantization = 0.0;      // Q
     double bias = 0.0;              // constant offset
+    double tempco = 0.0;  // bias change per degC of the true temperature from temperature_C
 };
 
 struct NoiseModel {
@@ -56,7 +57,23 @@ struct NoiseModel {
     double gravity_m_s2 = 9.80665;
     double temperature_C = 25.0;
     double temperature_drift_C_per_h = 0.0;  // linear drift of the temperature reading
+    // A warm-up: the temperature rises by `temperature_warmup_C` as 1 - exp(-t / tau) (a unit
+    // switched on, or brought in from the cold). Each axis' bias follows it through `tempco`.
+    double temperature_warmup_C = 0.0;
+    double temperature_warmup_tau_s = 600.0;
+    // Motion: 0 = stationary at roll/pitch/yaw. Otherwise the unit tumbles so that its field and
+    // gravity directions sweep the sphere (a magnetometer or multi-position calibration run):
+    // yaw turns at `tumble_deg_s`, roll turns at 1/1.9 of it and pitch swings +-75 deg with
+    // 2.7 times the yaw period (incommensurate rates). The gyro measures the body rate.
+    double tumble_deg_s = 0.0;
+    // The magnetometer's hard and soft iron (sensor-calibration.md 2.1): raw = S m + h, with m
+    // the true body-frame field. Register 23 (M' = C (raw - B)) undoes it with C = S^-1, B = h.
+    Eigen::Matrix3d mag_soft_iron = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d mag_hard_iron_T = Eigen::Vector3d::Zero();
 };
+
+// The true temperature (degC, without the reading's jitter) at t seconds.
+double true_temperature(const NoiseModel& m, double t_s) noexcept;
 
 // The model for a datasheet profile ("vn100", "VN-100", ...) found by noise::load_datasheets in
 // noise::default_datasheet_dirs(): N and B (the Allan-minimum figure / 0.664 when the datasheet
@@ -75,8 +92,11 @@ nlohmann::json to_json(const NoiseModel& m);
 NoiseModel noise_model_from_json(const nlohmann::json& j);
 
 // Applies command-line overrides "gyro.N=6e-5,accel.B=4e-4,mag.K=0,gyro_z.bias=1e-3,roll_deg=5,
-// pitch_deg=-2,yaw_deg=30,temp=25,temp_drift=0.5" (sensor "gyro" sets all three axes, "gyro_x"
-// one). Throws std::invalid_argument naming the bad token.
+// pitch_deg=-2,yaw_deg=30,temp=25,temp_drift=0.5,warmup=15,warmup_tau=900,gyro.tc=2e-5,
+// tumble=20,hard_x_uT=12,soft_xy=0.05" (sensor "gyro" sets all three axes, "gyro_x" one; tc is the
+// bias tempco per degC; hard_{x,y,z}_uT the hard iron in uT; soft_{ij} an element of S, with
+// soft_xy also setting soft_yx, a symmetric soft iron). Throws std::invalid_argument naming the
+// bad token.
 void apply_overrides(NoiseModel& m, std::string_view spec);
 
 // Deterministic random numbers: std::mt19937_64 (fully specified by the standard) + own

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "imuwb/protocol/checksum.hpp"
+#include "imuwb/protocol/compensation.hpp"
 #include "imuwb/protocol/registers.hpp"
 #include "imuwb/sim/noise_model.hpp"
 
@@ -117,6 +118,8 @@ class VirtualVn100 {
     bool async_paused() const noexcept;  // $VNASY,0 received (cleared by $VNASY,1 and resets)
     protocol::ChecksumMode output_checksum() const noexcept;  // register 30 SerialChecksum
     protocol::CommProtocolControl protocol_control() const noexcept;
+    // Register 23, 25 or 84 as the unit holds it now (identity for any other id).
+    protocol::Compensation compensation(int reg) const noexcept;
     protocol::BinaryOutputConfig binary_output(int n) const;  // n = 1..3
     std::chrono::nanoseconds now() const noexcept;            // simulated time since power-up
     bool connected() const noexcept;  // false inside a disconnect fault window
