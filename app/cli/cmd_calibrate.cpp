@@ -8,7 +8,9 @@
 
 #include "calibrate_cmds.hpp"
 #include "cmd_decls.hpp"
+#include "gui_context.hpp"
 #include "imuwb/calib/magnetometer.hpp"
+#include "imuwb/render/calibration_report.hpp"
 #include "session_input.hpp"
 
 namespace imuwb::cli {
@@ -35,6 +37,8 @@ const char* const kCalibrateUsage =
     "  --field-ut F      the same in microtesla (default: the fitted radius)\n"
     "  --out FILE        the calibration as JSON (with the register 23 command)\n"
     "  --json            print the JSON instead of the text\n"
+    "  --report F        also a report (F.pdf or F.html): the numbers, the register command and\n"
+    "                    the before/after figure (temp too: the bins and the fitted bias)\n"
     "\n"
     "apply writes the file's registers to the unit the safe way: async output paused, each\n"
     "register read first (what it held goes into the file, under \"applied\"), written, read\n"
@@ -65,7 +69,7 @@ int cmd_calibrate(const std::vector<std::string>& argv, Io& io) {
 int calibrate_mag(const std::vector<std::string>& argv, Io& io) {
     Args args(argv, {"planar", "json"});
     std::set<std::string> known = kInputOptions;
-    known.insert({"planar", "field-gauss", "field-ut", "out", "json"});
+    known.insert({"planar", "field-gauss", "field-ut", "out", "json", "report"});
     args.allow_only(known);
     const auto& pos = args.positional();
     if (pos.size() != 2 || pos[0] != "mag")
@@ -118,6 +122,15 @@ int calibrate_mag(const std::vector<std::string>& argv, Io& io) {
     if (cal.status != Status::Ok) {
         io.err << "imuwb calibrate: " << pos[1] << ": " << cal.message << "\n";
         return kExitFailure;
+    }
+    if (auto report = args.value("report")) {
+        GuiContext gui;
+        const auto doc = render::compose_mag_report(cal, m, QString::fromStdString(pos[1]));
+        const auto r = render::write_document(doc, *report);
+        if (r.status != Status::Ok) {
+            io.err << "imuwb calibrate: " << r.message << "\n";
+            return kExitFailure;
+        }
     }
     if (args.flag("json"))
         io.out << j.dump(2) << "\n";

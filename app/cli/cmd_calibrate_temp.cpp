@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "calibrate_cmds.hpp"
+#include "gui_context.hpp"
 #include "imuwb/calib/temperature.hpp"
+#include "imuwb/render/calibration_report.hpp"
 #include "session_input.hpp"
 
 namespace imuwb::cli {
@@ -16,7 +18,7 @@ namespace imuwb::cli {
 int calibrate_temp(const std::vector<std::string>& argv, Io& io) {
     Args args(argv, {"json"});
     std::set<std::string> known = kInputOptions;
-    known.insert({"binning", "bin-width", "window", "max-order", "out", "table", "json"});
+    known.insert({"binning", "bin-width", "window", "max-order", "out", "table", "json", "report"});
     args.allow_only(known);
     const auto& pos = args.positional();
     if (pos.size() != 2) throw std::invalid_argument("expects 'temp FILE'");
@@ -96,6 +98,15 @@ int calibrate_temp(const std::vector<std::string>& argv, Io& io) {
         std::ofstream f(*table);
         f << calib::temperature_table(cal);
         if (!f) throw std::runtime_error(*table + ": cannot write the table");
+    }
+    if (auto report = args.value("report")) {
+        GuiContext gui;
+        const auto doc = render::compose_temperature_report(cal, QString::fromStdString(pos[1]));
+        const auto r = render::write_document(doc, *report);
+        if (r.status != Status::Ok) {
+            io.err << "imuwb calibrate: " << r.message << "\n";
+            return kExitFailure;
+        }
     }
     if (args.flag("json"))
         io.out << j.dump(2) << "\n";

@@ -16,6 +16,7 @@
 
 #include "analysis_options.hpp"
 #include "cmd_decls.hpp"
+#include "gui_context.hpp"
 #include "imuwb/render/report.hpp"
 #include "session_input.hpp"
 
@@ -47,42 +48,6 @@ const char* const kReportUsage =
         IMUWB_INPUT_HELP;
 
 namespace {
-
-// The QGuiApplication the renderer needs, created only when none exists; offscreen unless the
-// user chose a platform.
-class GuiContext {
-  public:
-    GuiContext() {
-        if (QCoreApplication::instance()) {
-            if (!qobject_cast<QGuiApplication*>(QCoreApplication::instance()))
-                throw std::runtime_error("a non-GUI Qt application is running; cannot render");
-            return;
-        }
-        if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-        ensure_runtime_dir();
-        app_ = std::make_unique<QGuiApplication>(argc_, argv_);
-    }
-
-  private:
-    // A headless machine (CI, ssh, a container) has no login session, so no XDG_RUNTIME_DIR, and
-    // Qt warns on every run ("QStandardPaths: XDG_RUNTIME_DIR not set"). Give it a private one,
-    // as a login would: /tmp/imuwb-runtime-UID, mode 0700, owned by us.
-    static void ensure_runtime_dir() {
-        if (!qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) return;
-        const std::string dir = "/tmp/imuwb-runtime-" + std::to_string(::getuid());
-        if (::mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST) return;
-        struct stat st {};
-        if (::lstat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || st.st_uid != ::getuid())
-            return;  // not ours: leave it to Qt (which then warns)
-        if ((st.st_mode & 0777) != 0700) ::chmod(dir.c_str(), 0700);
-        qputenv("XDG_RUNTIME_DIR", QByteArray::fromStdString(dir));
-    }
-
-    int argc_ = 1;
-    char name_[8] = "imuwb";
-    char* argv_[2] = {name_, nullptr};
-    std::unique_ptr<QGuiApplication> app_;
-};
 
 struct Job {
     std::string file;

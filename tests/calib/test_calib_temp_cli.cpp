@@ -37,7 +37,9 @@ TEST(CalibTempCli, AWarmUpsTempcoIsRecoveredPerAxis) {
                               "--out", rec.string()});
     ASSERT_EQ(r.code, 0) << r.err;
     const auto table = dir / "tc.csv";
-    r = test::imuwb_run({"calibrate", "temp", rec.string(), "--json", "--table", table.string()});
+    const auto html = dir / "temp.html";
+    r = test::imuwb_run({"calibrate", "temp", rec.string(), "--json", "--table", table.string(),
+                         "--report", html.string()});
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_NEAR(j["t_min_degc"].get<double>(), 25.0, 0.5);
@@ -54,6 +56,11 @@ TEST(CalibTempCli, AWarmUpsTempcoIsRecoveredPerAxis) {
     // The fit only ever lowers the spread.
     for (const auto& c : j["channels"])
         EXPECT_LE(c["rms_after"].get<double>(), c["rms_before"].get<double>()) << c["name"];
+    std::ifstream h(html);
+    std::stringstream page;
+    page << h.rdbuf();
+    EXPECT_NE(page.str().find("Bias against temperature"), std::string::npos);
+    EXPECT_NE(page.str().find("gyro_x (order"), std::string::npos);
     std::ifstream f(table);
     std::string header, row;
     ASSERT_TRUE(std::getline(f, header));
@@ -79,4 +86,38 @@ TEST(CalibTempCli, ARecordWithoutTemperatureOrSwingIsAClearError) {
     r = test::imuwb_run({"calibrate", "temp", flat.string()});
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find("no temperature dependence can be resolved"), std::string::npos) << r.err;
+}
+
+TEST(CalibReports, TheMagReportCarriesTheRegisterCommandAndTheFigures) {
+    const auto dir = test::scratch_dir("calib_reports");
+    const auto rec = dir / "tumble.imuwb";
+    ASSERT_EQ(test::imuwb_run({"simulate", "--duration", "20", "--rate", "100", "--noise",
+                               "tumble=90,hard_x_uT=12,soft_xy=0.05", "--out", rec.string()})
+                  .code,
+              0);
+    const auto html = dir / "mag.html";
+    auto r =
+        test::imuwb_run({"calibrate", "mag", rec.string(), "--json", "--report", html.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    std::ifstream f(html);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string text = ss.str();
+    EXPECT_NE(text.find("Magnetometer hard and soft iron"), std::string::npos);
+    EXPECT_NE(text.find(j["register23"].get<std::string>()), std::string::npos);
+    std::size_t svgs = 0;
+    for (auto p = text.find("<svg"); p != std::string::npos; p = text.find("<svg", p + 1))
+        ++svgs;
+    EXPECT_EQ(svgs, 7u);  // three projections before, three after, the magnitudes
+    const auto pdf = dir / "mag.pdf";
+    r = test::imuwb_run({"calibrate", "mag", rec.string(), "--report", pdf.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream p(pdf, std::ios::binary);
+    std::string head(5, '\0');
+    p.read(head.data(), 5);
+    EXPECT_EQ(head, "%PDF-");
+    r = test::imuwb_run({"calibrate", "mag", rec.string(), "--report", (dir / "x.txt").string()});
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("must end in .pdf or .html"), std::string::npos) << r.err;
 }

@@ -330,7 +330,7 @@ void draw_plot(QPainter& painter, const QRectF& rect, const Plot& plot) {
     // Series, error bars and markers.
     for (const auto& ser : plot.lines) {
         painter.setPen(pen(ser.color, ser.width_pt, s, ser.dashed));
-        draw_polyline(painter, mx, my, ser, xlog, ylog);
+        if (ser.line) draw_polyline(painter, mx, my, ser, xlog, ylog);
         const std::size_t n = std::min(ser.x.size(), ser.y.size());
         if (ser.lo.size() == n && ser.hi.size() == n) {
             painter.setPen(pen(ser.color, 0.5, s));

@@ -37,6 +37,7 @@ struct LineSeries {
     double width_pt = 0.8;
     bool dashed = false;
     bool markers = false;  // a small dot at every point
+    bool line = true;      // false: markers (and error bars) only, a scatter
 };
 
 // A straight line on log-log axes, y = coefficient * x^exponent over [x_lo, x_hi], with a label
