@@ -10,6 +10,7 @@
 #include "cmd_decls.hpp"
 #include "gui_context.hpp"
 #include "imuwb/calib/magnetometer.hpp"
+#include "imuwb/calib/session_inputs.hpp"
 #include "imuwb/render/calibration_report.hpp"
 #include "session_input.hpp"
 
@@ -91,25 +92,11 @@ int calibrate_mag(const std::vector<std::string>& argv, Io& io) {
         throw std::invalid_argument(
             "--range auto picks a stationary part; a calibration needs "
             "the unit to turn: give T0:T1");
-    const auto& s = in.session;
-    const auto* mx = s.find("mag_x");
-    const auto* my = s.find("mag_y");
-    const auto* mz = s.find("mag_z");
-    if (!mx || !my || !mz) {
-        std::string have;
-        for (const auto& c : s.channels)
-            have += (have.empty() ? "" : ", ") + c.name;
-        throw std::runtime_error(
-            pos[1] + ": no magnetometer channels mag_x, mag_y, mag_z (it has: " + have + ")");
-    }
     std::vector<Eigen::Vector3d> m;
-    m.reserve(s.size());
-    constexpr double kGaussPerTesla = 1e4;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (t0 && s.time_s[i] < *t0) continue;
-        if (t1 && s.time_s[i] > *t1) break;
-        m.emplace_back(mx->values[i] * kGaussPerTesla, my->values[i] * kGaussPerTesla,
-                       mz->values[i] * kGaussPerTesla);
+    try {
+        m = calib::mag_samples_gauss(in.session, t0, t1);
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(pos[1] + ": " + e.what());
     }
     const auto cal = calib::fit_magnetometer(m, o);
     auto j = calib::to_json(cal);

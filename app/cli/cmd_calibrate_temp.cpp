@@ -9,6 +9,7 @@
 
 #include "calibrate_cmds.hpp"
 #include "gui_context.hpp"
+#include "imuwb/calib/session_inputs.hpp"
 #include "imuwb/calib/temperature.hpp"
 #include "imuwb/render/calibration_report.hpp"
 #include "session_input.hpp"
@@ -42,47 +43,17 @@ int calibrate_temp(const std::vector<std::string>& argv, Io& io) {
     auto in = open_input("calibrate", pos[1], args, io);
     std::optional<double> t0, t1;
     parse_range(args, t0, t1);
-    const auto& s = in.session;
-    const auto* temp = s.find("temperature");
-    if (!temp) {
-        std::string have;
-        for (const auto& c : s.channels)
-            have += (have.empty() ? "" : ", ") + c.name;
-        throw std::runtime_error(pos[1] +
-                                 ": no temperature channel (record $VNIMU or a binary output with "
-                                 "Temp; it has: " +
-                                 have + ")");
+    calib::TemperatureRecord rec;
+    try {
+        rec = calib::temperature_record(in.session, t0, t1);
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(pos[1] + ": " + e.what());
     }
-    std::vector<const session::Channel*> chans;
-    for (const char* name : {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"})
-        if (const auto* c = s.find(name)) chans.push_back(c);
-    if (chans.empty()) throw std::runtime_error(pos[1] + ": no gyro or accelerometer channels");
-    // The samples that carry a temperature and every channel, within the range.
-    std::vector<double> t, deg;
-    std::vector<std::vector<double>> vals(chans.size());
-    std::size_t skipped = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (t0 && s.time_s[i] < *t0) continue;
-        if (t1 && s.time_s[i] > *t1) break;
-        bool ok = std::isfinite(temp->values[i]);
-        for (const auto* c : chans)
-            ok = ok && std::isfinite(c->values[i]);
-        if (!ok) {
-            ++skipped;
-            continue;
-        }
-        t.push_back(s.time_s[i]);
-        deg.push_back(temp->values[i]);
-        for (std::size_t k = 0; k < chans.size(); ++k)
-            vals[k].push_back(chans[k]->values[i]);
-    }
-    if (skipped > 0)
-        io.err << "imuwb calibrate: " << pos[1] << ": " << skipped
+    if (rec.skipped > 0)
+        io.err << "imuwb calibrate: " << pos[1] << ": " << rec.skipped
                << " sample(s) without a temperature or an axis left out\n";
-    std::vector<calib::TempChannelInput> inputs;
-    for (std::size_t k = 0; k < chans.size(); ++k)
-        inputs.push_back({chans[k]->name, chans[k]->unit, vals[k]});
-    const auto cal = calib::fit_temperature(t, deg, inputs, o);
+    const auto inputs = rec.channels();
+    const auto cal = calib::fit_temperature(rec.time_s, rec.temperature_degc, inputs, o);
     auto j = calib::to_json(cal);
     j["source"] = pos[1];
     if (auto out = args.value("out")) {

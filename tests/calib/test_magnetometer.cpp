@@ -150,6 +150,20 @@ TEST(MagCalibration, TooFewDirectionsIsSaidAndDegenerateDataRefused) {
     const auto s = fit_magnetometer(still, MagFitOptions{});
     EXPECT_EQ(s.status, imuwb::Status::Error);
     EXPECT_FALSE(s.message.empty());
+    // A still unit with noise (what the GUI test met: a stationary record fitted as a sphere of
+    // 0.001 G around the field, "100 % coverage"): refused, saying the unit did not turn.
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> noise(0.0, 6e-4);
+    std::vector<Eigen::Vector3d> noisy;
+    for (int i = 0; i < 6000; ++i)
+        noisy.emplace_back(0.16 + noise(rng), -0.12 + noise(rng), 0.44 + noise(rng));
+    for (const bool plane : {false, true}) {
+        MagFitOptions o;
+        o.planar = plane;
+        const auto n = fit_magnetometer(noisy, o);
+        EXPECT_EQ(n.status, imuwb::Status::Error) << plane;
+        EXPECT_NE(n.message.find("did not turn"), std::string::npos) << n.message;
+    }
     const auto few =
         fit_magnetometer(std::vector<Eigen::Vector3d>(3, Eigen::Vector3d::Ones()), MagFitOptions{});
     EXPECT_EQ(few.status, imuwb::Status::Error);

@@ -10,7 +10,7 @@
 find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 imuwb_add_test(NAME test_ui QT
   SOURCES test_main_window.cpp test_ui_desktop.cpp test_ui_units.cpp test_ui_sessions.cpp
-          test_ui_exports.cpp test_ui_live.cpp test_ui_screenshots.cpp test_ui_input.cpp
+          test_ui_exports.cpp test_ui_live.cpp test_ui_screenshots.cpp test_ui_input.cpp test_ui_calibration.cpp
   LIBS imuwb_ui imuwb_cli Qt6::Test
   LABEL ui
   TIMEOUT 180)

@@ -12,6 +12,7 @@
 #include <QStatusBar>
 
 #include "allan_view.hpp"
+#include "calibration_page.hpp"
 #include "imuwb/session/warnings.hpp"
 #include "imuwb/sim/sample_session.hpp"
 #include "live_page.hpp"
@@ -43,6 +44,8 @@ MainWindow::MainWindow(QWidget* parent, WindowOptions options)
     tabs_->addTab(overview_, tr("&Overview"));
     tabs_->addTab(allan_, tr("&Allan"));
     tabs_->addTab(params_, tr("&Parameters"));
+    calib_ = new CalibrationPage(doc_, [this] { return live_->linkObject(); });
+    tabs_->addTab(calib_, tr("&Calibration"));
     setCentralWidget(tabs_);
 
     info_ = new QPlainTextEdit;

@@ -1,7 +1,7 @@
 #pragma once
-// The workstation's main window: Live (connection + dashboard), Overview, Allan and Parameters
-// pages; File menu (open, recent, sample session, exports), drag and drop, a non-modal progress
-// bar with Cancel in the status bar, settings and layout persisted with QSettings.
+// The workstation's main window: Live (connection + dashboard), Overview, Allan, Parameters and
+// Calibration pages; File menu (open, recent, sample session, exports), drag and drop, a non-modal
+// progress bar with Cancel in the status bar, settings and layout persisted with QSettings.
 #include <memory>
 
 #include <QLabel>
@@ -23,6 +23,7 @@ class AllanView;
 class ParameterView;
 class LivePage;
 class PlotView;
+class CalibrationPage;
 
 struct WindowOptions {
     bool live = true;           // create the live page's link (tests of the analysis half: false)
@@ -45,6 +46,7 @@ class MainWindow : public QMainWindow {
     AllanView* allan() const { return allan_; }
     ParameterView* parameters() const { return params_; }
     LivePage* live() const { return live_; }
+    CalibrationPage* calibration() const { return calib_; }
     QTabWidget* tabs() const { return tabs_; }
     // The plots of the current page (what File > Export plot saves).
     std::vector<PlotView*> currentPlots() const;
@@ -95,6 +97,7 @@ class MainWindow : public QMainWindow {
     OverviewView* overview_ = nullptr;
     AllanView* allan_ = nullptr;
     ParameterView* params_ = nullptr;
+    CalibrationPage* calib_ = nullptr;
     QPlainTextEdit* info_ = nullptr;
     QMenu* recent_ = nullptr;
     QLabel* status_ = nullptr;

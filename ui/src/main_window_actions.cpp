@@ -18,6 +18,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "allan_view.hpp"
+#include "calibration_page.hpp"
 #include "imuwb/calib/calib.hpp"
 #include "imuwb/io/export.hpp"
 #include "imuwb/render/report.hpp"
@@ -126,6 +127,7 @@ std::vector<PlotView*> MainWindow::currentPlots() const {
     if (page == overview_) return overview_->plots();
     if (page == allan_) return {allan_->plot()};
     if (page == live_) return live_->plots();
+    if (page == calib_) return calib_->plots();
     return {};
 }
 

@@ -17,6 +17,9 @@ namespace {
 
 constexpr std::size_t kMinSamples3d = 10;  // 9 quadric coefficients and a scale
 constexpr std::size_t kMinSamples2d = 6;   // 5 conic coefficients and a scale
+// Largest relative spread of the corrected magnitude that is still a calibration (a good one is
+// under 1-3 %; the shared EECE5554 circle and square drives, planar, 13 % and 10 %: a car).
+constexpr double kMaxCorrectedSpread = 0.25;
 // Direction cells: 36 headings of 10 degrees (planar); 6 latitude bands x 12 longitudes (3-D).
 constexpr int kHeadingCells = 36;
 constexpr int kLatBands = 6, kLonCells = 12;
@@ -316,6 +319,17 @@ MagCalibration fit_magnetometer(std::span<const Eigen::Vector3d> m, const MagFit
     for (const auto& p : pts)
         corrected.push_back(r.apply(p));
     magnitudes(corrected, o.planar, r.corrected_mean, r.corrected_std);
+    // A calibrated field is a sphere to a few percent (the noise, and what the model leaves). A
+    // still unit gives a cloud of noise around one direction, which an ellipsoid fits as a tiny
+    // sphere centred on the field: every direction "covered", and nonsense.
+    if (!(r.corrected_mean > 0) || r.corrected_std > kMaxCorrectedSpread * r.corrected_mean)
+        return fail(
+            r, "the samples do not trace an " + std::string(o.planar ? "ellipse" : "ellipsoid") +
+                   ": corrected, " + (o.planar ? "|B_xy|" : "|B|") + " still spreads " +
+                   fmt(r.corrected_mean > 0 ? 100 * r.corrected_std / r.corrected_mean : 100, 3) +
+                   " % about its mean: the unit did not turn enough; a still unit's samples are "
+                   "its noise "
+                   "around one direction");
     r.coverage = o.planar ? coverage_planar(corrected) : coverage_3d(corrected);
     r.coverage_ok = r.coverage >= o.min_coverage;
     if (!r.coverage_ok)
@@ -384,6 +398,21 @@ nlohmann::json to_json(const MagCalibration& c) {
     }
     j["registers"] = registers_json({{protocol::reg::MagCompensation, reg}});
     return j;
+}
+
+std::vector<Eigen::Vector3d> central_section(const MagCalibration& c, int ax, int ay, bool raw,
+                                             int points) {
+    std::vector<Eigen::Vector3d> out;
+    if (ax < 0 || ax > 2 || ay < 0 || ay > 2 || ax == ay || points < 3) return out;
+    const Eigen::Matrix3d inv = c.matrix.inverse();
+    for (int i = 0; i <= points; ++i) {
+        const double a = 2 * std::numbers::pi * i / points;
+        Eigen::Vector3d u = Eigen::Vector3d::Zero();
+        u[ax] = c.field_gauss * std::cos(a);
+        u[ay] = c.field_gauss * std::sin(a);
+        out.push_back(raw ? Eigen::Vector3d(inv * u + c.offset) : u);
+    }
+    return out;
 }
 
 std::string describe(const MagCalibration& c) {

@@ -16,7 +16,6 @@ namespace {
 using detail::q;
 
 constexpr std::size_t kMaxScatterPoints = 1500;  // per series: a readable cloud, a small file
-constexpr int kEllipsePoints = 120;
 
 // Parameters with 4 significant digits (the report's rule), matrices with 6.
 QString cal_num(double v, int digits = 4) {
@@ -41,21 +40,14 @@ LineSeries scatter(std::span<const Eigen::Vector3d> pts, int ax, int ay, F&& map
     return s;
 }
 
-// The image of the circle of radius F in the plane (ax, ay) of the corrected frame: in raw
-// coordinates the fitted ellipsoid's section through its centre (for planar data: the ellipse).
+// The fitted ellipsoid's central section (raw) or the sphere (corrected) in the plane (ax, ay).
 LineSeries section(const calib::MagCalibration& c, int ax, int ay, bool raw, const QString& name,
                    QColor color) {
     LineSeries s;
     s.name = name;
     s.color = color;
     s.width_pt = 1.0;
-    const Eigen::Matrix3d inv = c.matrix.inverse();
-    for (int i = 0; i <= kEllipsePoints; ++i) {
-        const double a = 2 * std::numbers::pi * i / kEllipsePoints;
-        Eigen::Vector3d u = Eigen::Vector3d::Zero();
-        u[ax] = c.field_gauss * std::cos(a);
-        u[ay] = c.field_gauss * std::sin(a);
-        const Eigen::Vector3d p = raw ? Eigen::Vector3d(inv * u + c.offset) : u;
+    for (const auto& p : calib::central_section(c, ax, ay, raw)) {
         s.x.push_back(p[ax]);
         s.y.push_back(p[ay]);
     }

@@ -62,5 +62,10 @@ std::string register23_command(const MagCalibration& c);
 nlohmann::json to_json(const MagCalibration& c);
 // Several lines for people (CLI, report).
 std::string describe(const MagCalibration& c);
+// The circle |m'| = F in the plane of axes (ax, ay) of the corrected frame, `points` + 1 points
+// (closed). raw: mapped back to raw coordinates (C^-1 m' + B): the fitted ellipsoid's section
+// through its centre (for planar data, the fitted ellipse). For the GUI's and the report's plots.
+std::vector<Eigen::Vector3d> central_section(const MagCalibration& c, int ax, int ay, bool raw,
+                                             int points = 120);
 
 }  // namespace imuwb::calib
