@@ -21,6 +21,9 @@ const char* const kCalibrateUsage =
     "                           [--out cal.json] [--json] [input options]\n"
     "       imuwb calibrate apply cal.json --port P [--baud B] [--save] [--on-top | --replace]\n"
     "       imuwb calibrate apply cal.json --port P --rollback [--save]\n"
+    "       imuwb calibrate imu FILE [--gravity G | --latitude DEG [--height M]] [--init-static "
+    "S]\n"
+    "                           [--use-means] [--accel-only] [--out cal.json] [--imu-tk PREFIX]\n"
     "       imuwb calibrate temp FILE [--binning temperature|time] [--bin-width C] [--window S]\n"
     "                           [--max-order N] [--range T0:T1] [--out cal.json] [--table F.csv]\n"
     "\n"
@@ -48,6 +51,12 @@ const char* const kCalibrateUsage =
     "recording went through it: C = C_fit C_old, B = B_old + C_old^-1 B_fit) or --replace.\n"
     "--rollback writes back what the unit held before the last apply.\n"
     "\n"
+    "imu fits accelerometer scale, misalignment and bias to local gravity (WGS-84 normal\n"
+    "gravity from --latitude and --height, or --gravity) over the static poses of a record that\n"
+    "starts still for --init-static S (30) and then rests in 12 or more orientations, and the\n"
+    "gyro's from the rotations between them (the imu_tk method, Tedaldi et al. 2014):\n"
+    "registers 25 and 84, which apply writes. --imu-tk writes imu_tk's own .calib files.\n"
+    "\n"
     "temp fits each gyro and accelerometer axis' bias against temperature in a static warm-up\n"
     "record ($VNIMU or binary with Temp): bin means (0.25 degC, or --binning time windows of\n"
     "--window S) by weighted least squares, the order (0 to --max-order, 3) chosen by nested\n"
@@ -62,6 +71,7 @@ int cmd_calibrate(const std::vector<std::string>& argv, Io& io) {
         if (a.starts_with("-")) continue;
         if (a == "apply") return calibrate_apply(argv, io);
         if (a == "temp") return calibrate_temp(argv, io);
+        if (a == "imu") return calibrate_imu(argv, io);
         break;
     }
     return calibrate_mag(argv, io);

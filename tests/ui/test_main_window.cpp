@@ -24,9 +24,10 @@ TEST(MainWindow, StartsOffscreenWithPagesAndMenus) {
         menus << a->text();
     for (const char* m : {"&File", "&Analysis", "&View", "&Help"})
         EXPECT_TRUE(menus.contains(QLatin1String(m))) << m;
-    ASSERT_EQ(w.tabs()->count(), 4);
+    ASSERT_EQ(w.tabs()->count(), 5);
     EXPECT_EQ(w.tabs()->tabText(0), QStringLiteral("&Live"));
     EXPECT_EQ(w.tabs()->tabText(3), QStringLiteral("&Parameters"));
+    EXPECT_EQ(w.tabs()->tabText(4), QStringLiteral("&Calibration"));
     // The common actions have shortcuts.
     QStringList shortcuts;
     for (QAction* a : w.findChildren<QAction*>())

@@ -123,6 +123,36 @@ TEST(CalibrationPage, ATumbleIsFittedShownSavedReportedAppliedAndRolledBack) {
     EXPECT_TRUE(w.close());
 }
 
+TEST(CalibrationPage, AMultiPositionRunGivesRegisters25And84ReadyToApply) {
+    imuwb::test::ui_app();
+    const auto dir = imuwb::test::scratch_dir("ui_calibration_imu");
+    const auto rec = dir / "poses.imuwb";
+    ASSERT_EQ(
+        imuwb::test::imuwb_run({"simulate", "--duration", "120", "--rate", "100", "--type", "IMU",
+                                "--noise", "poses=16,accel_m_xx=1.01", "--out", rec.string()})
+            .code,
+        0);
+    imuwb::ui::MainWindow w(nullptr, options());
+    w.show();
+    open_and_wait(w, rec);
+    auto* page = w.calibration();
+    w.tabs()->setCurrentWidget(page);
+    page->findChild<QComboBox*>(QStringLiteral("calibrationKind"))
+        ->setCurrentIndex(static_cast<int>(CalibrationOutcome::Kind::Imu));
+    press_fit(page);
+    const auto& c = page->outcome()->imu;
+    ASSERT_EQ(c.status, imuwb::Status::Ok) << c.message;
+    EXPECT_NEAR(c.accel.C(0, 0), 1 / 1.01, 1e-3);
+    EXPECT_TRUE(page->calibrationJson()["registers"].contains("25"));
+    EXPECT_TRUE(page->calibrationJson()["registers"].contains("84"));
+    EXPECT_TRUE(page->findChild<QPushButton*>(QStringLiteral("calibrationApply"))->isEnabled());
+    ASSERT_EQ(page->plots().size(), 1u);
+    EXPECT_EQ(page->plots().front()->chart()->series().size(), 1);
+    EXPECT_NE(page->summary().indexOf(QStringLiteral("$VNWRG,25")), -1)
+        << page->summary().toStdString() << page->calibrationJson().dump().substr(0, 300);
+    EXPECT_TRUE(w.close());
+}
+
 TEST(CalibrationPage, AWarmUpGivesTheBiasAgainstTemperatureAndAStillUnitCannotBeTrusted) {
     imuwb::test::ui_app();
     const auto dir = imuwb::test::scratch_dir("ui_calibration_temp");

@@ -40,7 +40,10 @@ CalibrationOutcome run_fit(std::shared_ptr<const session::Session> s, Kind kind,
     out.kind = kind;
     const ProgressFn progress = [cancel](double) { return !cancel->load(); };
     try {
-        if (kind == Kind::Temperature) {
+        if (kind == Kind::Imu) {
+            const auto rec = calib::imu_record(*s);
+            out.imu = calib::calibrate_imu_static(rec.time_s, rec.accel, rec.gyro, {}, progress);
+        } else if (kind == Kind::Temperature) {
             const auto rec = calib::temperature_record(*s);
             const auto inputs = rec.channels();
             out.temp =
@@ -128,6 +131,7 @@ CalibrationPage::CalibrationPage(SessionDocument* doc, std::function<link::Link*
     kind_->addItem(tr("Magnetometer, 3-D (rotations in every direction)"));
     kind_->addItem(tr("Magnetometer, planar (driving in circles)"));
     kind_->addItem(tr("Bias against temperature (static warm-up)"));
+    kind_->addItem(tr("Accelerometer and gyro (static poses, imu_tk)"));
     fit_ = new QPushButton(tr("&Fit"));
     fit_->setObjectName(QStringLiteral("calibrationFit"));
     save_ = new QPushButton(tr("Save..."));
@@ -214,7 +218,8 @@ CalibrationPage::CalibrationPage(SessionDocument* doc, std::function<link::Link*
         const CalibrationOutcome o = *outcome_;
         const QString source = doc_->path();
         w->setFuture(QtConcurrent::run([o, path, source] {
-            const auto pages = o.kind == Kind::Temperature
+            const auto pages = o.kind == Kind::Imu ? render::compose_imu_report(o.imu, source)
+                               : o.kind == Kind::Temperature
                                    ? render::compose_temperature_report(o.temp, source)
                                    : render::compose_mag_report(o.mag, o.raw_gauss, source);
             const auto r = render::write_document(pages, path.toStdString());
@@ -290,9 +295,9 @@ void CalibrationPage::onFitFinished() {
 
 void CalibrationPage::showOutcome() {
     const auto& o = *outcome_;
-    const bool temp = o.kind == Kind::Temperature;
-    const Status st = temp ? o.temp.status : o.mag.status;
-    const std::string msg = temp ? o.temp.message : o.mag.message;
+    const bool temp = o.kind == Kind::Temperature, imu = o.kind == Kind::Imu;
+    const Status st = imu ? o.imu.status : temp ? o.temp.status : o.mag.status;
+    const std::string msg = imu ? o.imu.message : temp ? o.temp.message : o.mag.message;
     json_ = nlohmann::json();
     if (!o.error.isEmpty() || st != Status::Ok) {
         const QString why = !o.error.isEmpty() ? o.error : QString::fromStdString(msg);
@@ -302,19 +307,44 @@ void CalibrationPage::showOutcome() {
             b->setEnabled(false);
         return;
     }
-    json_ = temp ? calib::to_json(o.temp) : calib::to_json(o.mag);
+    json_ = imu ? calib::to_json(o.imu) : temp ? calib::to_json(o.temp) : calib::to_json(o.mag);
     json_["source"] = doc_->path().toStdString();
-    text_->setPlainText(
-        QString::fromStdString(temp ? calib::describe(o.temp) : calib::describe(o.mag)));
+    text_->setPlainText(QString::fromStdString(imu    ? calib::describe(o.imu)
+                                               : temp ? calib::describe(o.temp)
+                                                      : calib::describe(o.mag)));
     save_->setEnabled(true);
     report_->setEnabled(true);
-    // The registers hold no temperature term: only the magnetometer goes to the unit.
+    // The registers hold no temperature term: only magnetometer, accelerometer and gyro go to
+    // the unit.
     apply_->setEnabled(json_.contains("registers"));
     setStatus(tr("Done."));
-    if (temp)
+    if (imu)
+        showImu();
+    else if (temp)
         showTemperature();
     else
         showMag();
+}
+
+void CalibrationPage::showImu() {
+    stack_->setCurrentIndex(1);
+    channel_->setVisible(false);
+    const auto& c = outcome_->imu;
+    auto* chart = new QChart;
+    chart->setTitle(tr("each pose: g - |a| after calibration (%1 poses)").arg(c.poses.size()));
+    auto* pts = new QScatterSeries;
+    pts->setName(tr("pose residual"));
+    pts->setMarkerSize(6);
+    QList<QPointF> list;
+    for (std::size_t i = 0; i < c.poses.size(); ++i)
+        list.append(QPointF(static_cast<double>(i + 1), c.poses[i].mean_residual));
+    pts->replace(list);
+    chart->addSeries(pts);
+    chart->createDefaultAxes();
+    const auto axes_x = chart->axes(Qt::Horizontal), axes_y = chart->axes(Qt::Vertical);
+    if (!axes_x.isEmpty()) axes_x.front()->setTitleText(tr("pose"));
+    if (!axes_y.isEmpty()) axes_y.front()->setTitleText(tr("m/s^2"));
+    temp_plot_->adoptChart(chart);
 }
 
 void CalibrationPage::showMag() {
@@ -341,6 +371,7 @@ void CalibrationPage::showMag() {
 
 void CalibrationPage::showTemperature() {
     stack_->setCurrentIndex(1);
+    channel_->setVisible(true);
     const auto& t = outcome_->temp;
     if (channel_->count() != static_cast<int>(t.channels.size())) {
         const QSignalBlocker block(channel_);
@@ -388,7 +419,8 @@ QString CalibrationPage::saveCalibration(const QString& path) const {
 QString CalibrationPage::writeReport(const QString& path) const {
     if (!outcome_) return tr("%1: nothing fitted yet").arg(path);
     const auto& o = *outcome_;
-    const auto doc = o.kind == Kind::Temperature
+    const auto doc = o.kind == Kind::Imu ? render::compose_imu_report(o.imu, doc_->path())
+                     : o.kind == Kind::Temperature
                          ? render::compose_temperature_report(o.temp, doc_->path())
                          : render::compose_mag_report(o.mag, o.raw_gauss, doc_->path());
     const auto r = render::write_document(doc, path.toStdString());

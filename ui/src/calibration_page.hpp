@@ -1,11 +1,12 @@
 #pragma once
 // The Calibration page: fits the loaded session (magnetometer hard and soft iron, 3-D or planar;
-// bias against temperature) off the GUI thread (QtConcurrent + QFutureWatcher, cancelled on
-// close), shows the numbers and the before/after plots (raw and corrected field in three
-// projections with the fitted ellipsoid's sections; each axis' bin means with the fitted bias),
-// saves the calibration (JSON with the registers), writes its report, and applies it to the
-// connected unit the safe way (Link::writeCompensation: read first, write, read back; a unit
-// that already holds a compensation asks whether to combine or replace), with a roll-back.
+// bias against temperature; accelerometer and gyro by static poses) off the GUI thread
+// (QtConcurrent + QFutureWatcher, cancelled on close), shows the numbers and the before/after plots
+// (raw and corrected field in three projections with the fitted ellipsoid's sections; each axis'
+// bin means with the fitted bias), saves the calibration (JSON with the registers), writes its
+// report, and applies it to the connected unit the safe way (Link::writeCompensation: read first,
+// write, read back; a unit that already holds a compensation asks whether to combine or replace),
+// with a roll-back.
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -17,6 +18,7 @@
 #include <QWidget>
 #include <nlohmann/json.hpp>
 
+#include "imuwb/calib/imu_static.hpp"
 #include "imuwb/calib/magnetometer.hpp"
 #include "imuwb/calib/registers.hpp"
 #include "imuwb/calib/temperature.hpp"
@@ -40,11 +42,12 @@ class PlotView;
 
 // What a fit run returns (worker thread -> GUI thread).
 struct CalibrationOutcome {
-    enum class Kind { Mag3d, MagPlanar, Temperature } kind = Kind::Mag3d;
+    enum class Kind { Mag3d, MagPlanar, Temperature, Imu } kind = Kind::Mag3d;
     QString error;  // the session lacks what the fit needs
     calib::MagCalibration mag;
     std::vector<Eigen::Vector3d> raw_gauss;
     calib::TemperatureCalibration temp;
+    calib::ImuCalibration imu;
 };
 
 class CalibrationPage : public QWidget {
@@ -80,6 +83,7 @@ class CalibrationPage : public QWidget {
     void showOutcome();
     void showMag();
     void showTemperature();
+    void showImu();
     void onCompensation(const link::CompensationReport& r);
     void nextTransaction();
     void setStatus(const QString& s);

@@ -11,6 +11,7 @@
 
 #include "imuwb/calib/registers.hpp"
 #include "imuwb/protocol/commands.hpp"
+#include "text.hpp"
 
 namespace imuwb::calib {
 namespace {
@@ -24,11 +25,7 @@ constexpr double kMaxCorrectedSpread = 0.25;
 constexpr int kHeadingCells = 36;
 constexpr int kLatBands = 6, kLonCells = 12;
 
-std::string fmt(double v, int digits = 4) {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    return buf;
-}
+using detail::fmt;
 
 // Symmetric square root of a symmetric positive-definite matrix; false when not positive.
 // Dynamic sizes throughout this file: each Eigen decomposition is instantiated once (a fixed-size

@@ -80,4 +80,26 @@ TemperatureRecord temperature_record(const session::Session& s, std::optional<do
     return r;
 }
 
+ImuRecord imu_record(const session::Session& s, std::optional<double> t0,
+                     std::optional<double> t1) {
+    const auto* ax = s.find("accel_x");
+    const auto* ay = s.find("accel_y");
+    const auto* az = s.find("accel_z");
+    if (!ax || !ay || !az)
+        throw std::runtime_error("no accelerometer channels accel_x, accel_y, accel_z (it has: " +
+                                 channel_list(s) + ")");
+    const auto* gx = s.find("gyro_x");
+    const auto* gy = s.find("gyro_y");
+    const auto* gz = s.find("gyro_z");
+    const bool gyro = gx && gy && gz;
+    ImuRecord r;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (outside(s.time_s[i], t0, t1)) continue;
+        r.time_s.push_back(s.time_s[i]);
+        r.accel.emplace_back(ax->values[i], ay->values[i], az->values[i]);
+        if (gyro) r.gyro.emplace_back(gx->values[i], gy->values[i], gz->values[i]);
+    }
+    return r;
+}
+
 }  // namespace imuwb::calib

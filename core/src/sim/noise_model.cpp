@@ -181,6 +181,17 @@ nlohmann::json to_json(const NoiseModel& m) {
     j["temperature_warmup_C"] = m.temperature_warmup_C;
     j["temperature_warmup_tau_s"] = m.temperature_warmup_tau_s;
     j["tumble_deg_s"] = m.tumble_deg_s;
+    j["poses"] = {{"count", m.poses},
+                  {"first_s", m.poses_first_s},
+                  {"hold_s", m.pose_hold_s},
+                  {"move_s", m.pose_move_s}};
+    for (const auto& [name, mat] :
+         {std::pair<const char*, const Eigen::Matrix3d*>{"accel_matrix", &m.accel_matrix},
+          {"gyro_matrix", &m.gyro_matrix}}) {
+        j[name] = nlohmann::json::array();
+        for (int r = 0; r < 3; ++r)
+            j[name].push_back({(*mat)(r, 0), (*mat)(r, 1), (*mat)(r, 2)});
+    }
     j["mag_hard_iron_T"] = {m.mag_hard_iron_T.x(), m.mag_hard_iron_T.y(), m.mag_hard_iron_T.z()};
     j["mag_soft_iron"] = nlohmann::json::array();
     for (int r = 0; r < 3; ++r)
@@ -302,6 +313,23 @@ void apply_overrides(NoiseModel& m, std::string_view spec) {
                 throw std::invalid_argument("noise override '" + std::string(token) +
                                             "': tumble is a rate >= 0 deg/s");
             m.tumble_deg_s = value;
+        } else if (key == "poses") {
+            if (value < 0 || value > 1000 || value != std::floor(value))
+                throw std::invalid_argument("noise override '" + std::string(token) +
+                                            "': poses is a count 0-1000");
+            m.poses = static_cast<int>(value);
+        } else if (key == "poses_first" || key == "pose_hold" || key == "pose_move") {
+            if (!(value > 0))
+                throw std::invalid_argument("noise override '" + std::string(token) +
+                                            "': a duration > 0 s");
+            (key == "poses_first" ? m.poses_first_s
+             : key == "pose_hold" ? m.pose_hold_s
+                                  : m.pose_move_s) = value;
+        } else if ((key.starts_with("accel_m_") || key.starts_with("gyro_m_")) &&
+                   key.size() == (key[0] == 'a' ? 10u : 9u) && key[key.size() - 2] >= 'x' &&
+                   key[key.size() - 2] <= 'z' && key.back() >= 'x' && key.back() <= 'z') {
+            auto& mat = key[0] == 'a' ? m.accel_matrix : m.gyro_matrix;
+            mat(key[key.size() - 2] - 'x', key.back() - 'x') = value;
         } else if (key.size() == 9 && key.starts_with("hard_") && key.ends_with("_uT") &&
                    key[5] >= 'x' && key[5] <= 'z') {
             m.mag_hard_iron_T[key[5] - 'x'] = value * 1e-6;
@@ -318,8 +346,9 @@ void apply_overrides(NoiseModel& m, std::string_view spec) {
                 throw std::invalid_argument(
                     "noise override '" + std::string(token) +
                     "': unknown key (expected SENSOR.TERM, roll_deg, pitch_deg, yaw_deg, temp, "
-                    "temp_drift, warmup, warmup_tau, tumble, hard_x_uT, soft_xy, field_n, "
-                    "field_e or field_d)");
+                    "temp_drift, warmup, warmup_tau, tumble, poses, pose_hold, pose_move, "
+                    "poses_first, hard_x_uT, soft_xy, accel_m_xy, gyro_m_xy, field_n, field_e "
+                    "or field_d)");
             std::string_view sensor = key.substr(0, dot);
             const std::string_view term = key.substr(dot + 1);
             int axis = -1;

@@ -248,6 +248,101 @@ Document compose_temperature_report(const calib::TemperatureCalibration& c, cons
     return doc;
 }
 
+void append_imu_section(Document& doc, const calib::ImuCalibration& c) {
+    doc.heading("Accelerometer and gyro by static poses");
+    if (c.status != Status::Ok) {
+        doc.paragraph("No calibration: " + q(c.message));
+        return;
+    }
+    doc.paragraph(QString("The imu_tk method (Tedaldi et al. 2014): %1 static poses found at "
+                          "threshold multiplier k = %2; the accelerometer fitted to g = %3 m/s^2 "
+                          "(%4), the gyro to the rotations between the poses. Calibrated = "
+                          "C (raw - B), C = T K (registers 25 and 84).")
+                      .arg(c.poses.size())
+                      .arg(c.k)
+                      .arg(cal_num(c.gravity, 7))
+                      .arg(q(c.gravity_source)));
+    const auto triad = [&](const calib::TriadCalibration& t, const QString& what,
+                           const QString& unit) {
+        Table tb;
+        tb.header = {"", "x", "y", "z"};
+        tb.rows.push_back(
+            {"scale K", cal_num(t.K(0, 0), 6), cal_num(t.K(1, 1), 6), cal_num(t.K(2, 2), 6)});
+        tb.rows.push_back({"bias B (" + unit + ")", cal_num(t.bias.x()), cal_num(t.bias.y()),
+                           cal_num(t.bias.z())});
+        for (int i = 0; i < 3; ++i)
+            tb.rows.push_back({QString("C = T K, row %1").arg(i + 1), cal_num(t.C(i, 0), 6),
+                               cal_num(t.C(i, 1), 6), cal_num(t.C(i, 2), 6)});
+        doc.table(tb, what);
+    };
+    triad(c.accel, "Accelerometer (register 25)", "m/s^2");
+    if (c.gyro_fitted) triad(c.gyro, "Gyro (register 84)", "rad/s");
+    Table qt;
+    qt.header = {"measure", "before", "after"};
+    qt.rows.push_back({"|a| - g RMS over the poses (m/s^2)", cal_num(c.accel_rms_before),
+                       cal_num(c.accel_rms_after)});
+    qt.rows.push_back({"spread of |a| (%)", cal_num(100 * c.magnitude_rel_std_before, 3),
+                       cal_num(100 * c.magnitude_rel_std_after, 3)});
+    if (c.gyro_fitted)
+        qt.rows.push_back({"gravity direction after each rotation, RMS error (deg)",
+                           cal_num(c.gyro_rms_before_deg, 3), cal_num(c.gyro_rms_after_deg, 3)});
+    doc.table(qt, "How good it is");
+    const std::string r25 = calib::register25_command(c), r84 = calib::register84_command(c);
+    doc.paragraph("Register commands: " + q(r25) + (r84.empty() ? QString() : "  " + q(r84)));
+    for (const auto& n : c.notes)
+        doc.paragraph("Note: " + q(n));
+    Plot poses;
+    poses.title = "each pose: g - |a| after calibration";
+    poses.x.label = "pose";
+    poses.y.label = "m/s^2";
+    poses.legend = false;
+    LineSeries pr;
+    pr.color = series_color(0);
+    pr.line = false;
+    pr.markers = true;
+    for (std::size_t i = 0; i < c.poses.size(); ++i) {
+        pr.x.push_back(static_cast<double>(i + 1));
+        pr.y.push_back(c.poses[i].mean_residual);
+        pr.lo.push_back(c.poses[i].mean_residual - c.poses[i].rms_residual);
+        pr.hi.push_back(c.poses[i].mean_residual + c.poses[i].rms_residual);
+    }
+    poses.lines = {pr};
+    std::vector<Plot> row{poses};
+    if (c.gyro_fitted && !c.gyro_pairs.empty()) {
+        Plot g;
+        g.title = "each rotation: gravity direction error";
+        g.x.label = "rotation (from pose)";
+        g.y.label = "deg";
+        g.y.scale = AxisScale::Log;
+        LineSeries b, a;
+        b.name = "before";
+        b.color = QColor(150, 150, 150);
+        a.name = "after";
+        a.color = series_color(0);
+        for (auto* s : {&b, &a}) {
+            s->line = false;
+            s->markers = true;
+        }
+        for (const auto& p : c.gyro_pairs) {
+            b.x.push_back(static_cast<double>(p.pose + 1));
+            a.x.push_back(static_cast<double>(p.pose + 1));
+            b.y.push_back(std::max(p.error_before_deg, 1e-4));
+            a.y.push_back(std::max(p.error_after_deg, 1e-4));
+        }
+        g.lines = {b, a};
+        row.push_back(g);
+    }
+    doc.plots(row, 60, "Before and after: the residual of every pose and every rotation");
+}
+
+Document compose_imu_report(const calib::ImuCalibration& c, const QString& source) {
+    Document doc;
+    doc.title = "Accelerometer and gyro calibration: " + source;
+    doc.subtitle = "IMU Workbench " IMUWB_VERSION;
+    append_imu_section(doc, c);
+    return doc;
+}
+
 RenderResult write_document(const Document& doc, const std::filesystem::path& out,
                             const ProgressFn& progress) {
     ReportFormat f{};

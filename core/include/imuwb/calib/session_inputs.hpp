@@ -32,4 +32,13 @@ TemperatureRecord temperature_record(const session::Session& s,
                                      std::optional<double> t0 = std::nullopt,
                                      std::optional<double> t1 = std::nullopt);
 
+// The accelerometer (m/s^2) and gyro (rad/s) of every sample within [t0, t1], with its time; gyro
+// empty when the session has none. Rows with a NaN are the fit's to skip (it counts them).
+struct ImuRecord {
+    std::vector<double> time_s;
+    std::vector<Eigen::Vector3d> accel, gyro;
+};
+ImuRecord imu_record(const session::Session& s, std::optional<double> t0 = std::nullopt,
+                     std::optional<double> t1 = std::nullopt);
+
 }  // namespace imuwb::calib

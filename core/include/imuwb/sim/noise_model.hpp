@@ -66,6 +66,16 @@ struct NoiseModel {
     // yaw turns at `tumble_deg_s`, roll turns at 1/1.9 of it and pitch swings +-75 deg with
     // 2.7 times the yaw period (incommensurate rates). The gyro measures the body rate.
     double tumble_deg_s = 0.0;
+    // Or a multi-position calibration run (the imu_tk method): still for `poses_first_s`, then
+    // `poses` orientations spread over the sphere (a spiral: pitch from +75 to -75 deg, roll by
+    // the golden angle, yaw by 60 deg), each held `pose_hold_s` after a smooth turn of
+    // `pose_move_s`. 0: no poses. The tumble wins when both are set.
+    int poses = 0;
+    double poses_first_s = 30.0, pose_hold_s = 3.0, pose_move_s = 2.0;
+    // The accelerometer's and gyro's own scale and misalignment: raw = M true + bias (bias per
+    // axis above). Registers 25 and 84 (C (raw - B)) undo them with C = M^-1, B = bias.
+    Eigen::Matrix3d accel_matrix = Eigen::Matrix3d::Identity();
+    Eigen::Matrix3d gyro_matrix = Eigen::Matrix3d::Identity();
     // The magnetometer's hard and soft iron (sensor-calibration.md 2.1): raw = S m + h, with m
     // the true body-frame field. Register 23 (M' = C (raw - B)) undoes it with C = S^-1, B = h.
     Eigen::Matrix3d mag_soft_iron = Eigen::Matrix3d::Identity();
@@ -93,10 +103,11 @@ NoiseModel noise_model_from_json(const nlohmann::json& j);
 
 // Applies command-line overrides "gyro.N=6e-5,accel.B=4e-4,mag.K=0,gyro_z.bias=1e-3,roll_deg=5,
 // pitch_deg=-2,yaw_deg=30,temp=25,temp_drift=0.5,warmup=15,warmup_tau=900,gyro.tc=2e-5,
-// tumble=20,hard_x_uT=12,soft_xy=0.05" (sensor "gyro" sets all three axes, "gyro_x" one; tc is the
-// bias tempco per degC; hard_{x,y,z}_uT the hard iron in uT; soft_{ij} an element of S, with
-// soft_xy also setting soft_yx, a symmetric soft iron). Throws std::invalid_argument naming the
-// bad token.
+// tumble=20,hard_x_uT=12,soft_xy=0.05,poses=16,accel_m_xx=1.01,gyro_m_xy=0.003" (sensor "gyro"
+// sets all three axes, "gyro_x" one; tc is the bias tempco per degC; hard_{x,y,z}_uT the hard
+// iron in uT; soft_{ij} an element of S, with soft_xy also setting soft_yx, a symmetric soft
+// iron; accel_m_{ij} / gyro_m_{ij} an element of M; poses, poses_first, pose_hold, pose_move the
+// multi-position run). Throws std::invalid_argument naming the bad token.
 void apply_overrides(NoiseModel& m, std::string_view spec);
 
 // Deterministic random numbers: std::mt19937_64 (fully specified by the standard) + own

@@ -4,7 +4,9 @@
 //  - magnetometer: the raw and corrected field in three projections (x-y, x-z, y-z) with the fitted
 //    ellipsoid's central sections and the corrected sphere, and |m| before and after per sample;
 //  - bias against temperature: each axis' bin means with their standard errors and the fitted
-//    polynomial over the calibrated range.
+//    polynomial over the calibrated range;
+//  - accelerometer and gyro by static poses: each pose's |a| - g before and after, and each
+//    rotation's gravity-direction error before and after.
 // Written as PDF or HTML by extension (write_document), as `imuwb report` is.
 #include <filesystem>
 #include <span>
@@ -12,6 +14,7 @@
 #include <Eigen/Core>
 #include <QString>
 
+#include "imuwb/calib/imu_static.hpp"
 #include "imuwb/calib/magnetometer.hpp"
 #include "imuwb/calib/temperature.hpp"
 #include "imuwb/render/document.hpp"
@@ -25,6 +28,9 @@ void append_mag_section(Document& doc, const calib::MagCalibration& c,
                         std::span<const Eigen::Vector3d> raw_gauss);
 Document compose_temperature_report(const calib::TemperatureCalibration& c, const QString& source);
 void append_temperature_section(Document& doc, const calib::TemperatureCalibration& c);
+
+Document compose_imu_report(const calib::ImuCalibration& c, const QString& source);
+void append_imu_section(Document& doc, const calib::ImuCalibration& c);
 
 // PDF or HTML by the extension of `out` (Status::Error naming the file otherwise).
 RenderResult write_document(const Document& doc, const std::filesystem::path& out,
