@@ -8,7 +8,6 @@
 
 #include "calibrate_cmds.hpp"
 #include "cmd_decls.hpp"
-#include "gui_context.hpp"
 #include "imuwb/calib/magnetometer.hpp"
 #include "imuwb/calib/session_inputs.hpp"
 #include "imuwb/render/calibration_report.hpp"
@@ -110,30 +109,10 @@ int calibrate_mag(const std::vector<std::string>& argv, Io& io) {
     }
     const auto cal = calib::fit_magnetometer(m, o);
     auto j = calib::to_json(cal);
-    j["source"] = pos[1];
-    if (auto out = args.value("out")) {
-        std::ofstream f(*out);
-        f << j.dump(2) << "\n";
-        if (!f) throw std::runtime_error(*out + ": cannot write the calibration");
-    }
-    if (cal.status != Status::Ok) {
-        io.err << "imuwb calibrate: " << pos[1] << ": " << cal.message << "\n";
-        return kExitFailure;
-    }
-    if (auto report = args.value("report")) {
-        GuiContext gui;
-        const auto doc = render::compose_mag_report(cal, m, QString::fromStdString(pos[1]));
-        const auto r = render::write_document(doc, *report);
-        if (r.status != Status::Ok) {
-            io.err << "imuwb calibrate: " << r.message << "\n";
-            return kExitFailure;
-        }
-    }
-    if (args.flag("json"))
-        io.out << j.dump(2) << "\n";
-    else
-        io.out << pos[1] << ": " << calib::describe(cal);
-    return kExitOk;
+    if (!write_calibration(args, io, pos[1], j, cal.status, cal.message)) return kExitFailure;
+    return finish_calibration(args, io, pos[1], j, calib::describe(cal), [&] {
+        return render::compose_mag_report(cal, m, QString::fromStdString(pos[1]));
+    });
 }
 
 }  // namespace imuwb::cli

@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include "calibrate_cmds.hpp"
-#include "gui_context.hpp"
 #include "imuwb/calib/imu_static.hpp"
 #include "imuwb/calib/session_inputs.hpp"
 #include "imuwb/render/calibration_report.hpp"
@@ -56,16 +55,7 @@ int calibrate_imu(const std::vector<std::string>& argv, Io& io) {
     }
     const auto cal = calib::calibrate_imu_static(rec.time_s, rec.accel, rec.gyro, o);
     auto j = calib::to_json(cal);
-    j["source"] = pos[1];
-    if (auto out = args.value("out")) {
-        std::ofstream f(*out);
-        f << j.dump(2) << "\n";
-        if (!f) throw std::runtime_error(*out + ": cannot write the calibration");
-    }
-    if (cal.status != Status::Ok) {
-        io.err << "imuwb calibrate: " << pos[1] << ": " << cal.message << "\n";
-        return kExitFailure;
-    }
+    if (!write_calibration(args, io, pos[1], j, cal.status, cal.message)) return kExitFailure;
     if (auto prefix = args.value("imu-tk")) {
         // imu_tk's own files (CalibratedTriad_::save): misalignment, scale, bias.
         std::ofstream a(*prefix + "_acc.calib");
@@ -77,20 +67,9 @@ int calibrate_imu(const std::vector<std::string>& argv, Io& io) {
             if (!g) throw std::runtime_error(*prefix + "_gyro.calib: cannot write");
         }
     }
-    if (auto report = args.value("report")) {
-        GuiContext gui;
-        const auto doc = render::compose_imu_report(cal, QString::fromStdString(pos[1]));
-        const auto r = render::write_document(doc, *report);
-        if (r.status != Status::Ok) {
-            io.err << "imuwb calibrate: " << r.message << "\n";
-            return kExitFailure;
-        }
-    }
-    if (args.flag("json"))
-        io.out << j.dump(2) << "\n";
-    else
-        io.out << pos[1] << ": " << calib::describe(cal);
-    return kExitOk;
+    return finish_calibration(args, io, pos[1], j, calib::describe(cal), [&] {
+        return render::compose_imu_report(cal, QString::fromStdString(pos[1]));
+    });
 }
 
 }  // namespace imuwb::cli

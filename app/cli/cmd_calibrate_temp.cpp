@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include "calibrate_cmds.hpp"
-#include "gui_context.hpp"
 #include "imuwb/calib/session_inputs.hpp"
 #include "imuwb/calib/temperature.hpp"
 #include "imuwb/render/calibration_report.hpp"
@@ -55,35 +54,15 @@ int calibrate_temp(const std::vector<std::string>& argv, Io& io) {
     const auto inputs = rec.channels();
     const auto cal = calib::fit_temperature(rec.time_s, rec.temperature_degc, inputs, o);
     auto j = calib::to_json(cal);
-    j["source"] = pos[1];
-    if (auto out = args.value("out")) {
-        std::ofstream f(*out);
-        f << j.dump(2) << "\n";
-        if (!f) throw std::runtime_error(*out + ": cannot write the calibration");
-    }
-    if (cal.status != Status::Ok) {
-        io.err << "imuwb calibrate: " << pos[1] << ": " << cal.message << "\n";
-        return kExitFailure;
-    }
+    if (!write_calibration(args, io, pos[1], j, cal.status, cal.message)) return kExitFailure;
     if (auto table = args.value("table")) {
         std::ofstream f(*table);
         f << calib::temperature_table(cal);
         if (!f) throw std::runtime_error(*table + ": cannot write the table");
     }
-    if (auto report = args.value("report")) {
-        GuiContext gui;
-        const auto doc = render::compose_temperature_report(cal, QString::fromStdString(pos[1]));
-        const auto r = render::write_document(doc, *report);
-        if (r.status != Status::Ok) {
-            io.err << "imuwb calibrate: " << r.message << "\n";
-            return kExitFailure;
-        }
-    }
-    if (args.flag("json"))
-        io.out << j.dump(2) << "\n";
-    else
-        io.out << pos[1] << ": " << calib::describe(cal);
-    return kExitOk;
+    return finish_calibration(args, io, pos[1], j, calib::describe(cal), [&] {
+        return render::compose_temperature_report(cal, QString::fromStdString(pos[1]));
+    });
 }
 
 }  // namespace imuwb::cli
