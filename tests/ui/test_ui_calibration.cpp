@@ -39,6 +39,30 @@ void open_and_wait(imuwb::ui::MainWindow& w, const std::filesystem::path& p) {
         [&] { return w.document()->session() && !w.document()->loading(); }, 30000));
 }
 
+// `imuwb simulate --duration S --rate R --type T --noise N --out DIR/NAME`: a recording to fit.
+std::filesystem::path simulated(const std::string& name, const std::string& duration,
+                                const std::string& rate, const std::string& type,
+                                const std::string& noise) {
+    const auto p = imuwb::test::scratch_dir("ui_calibration_" + name) / (name + ".imuwb");
+    const auto r = imuwb::test::imuwb_run({"simulate", "--duration", duration, "--rate", rate,
+                                           "--type", type, "--noise", noise, "--out", p.string()});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return p;
+}
+
+// The window with `rec` open and the Calibration page shown, fitting `kind`.
+imuwb::ui::CalibrationPage* calibration_page(imuwb::ui::MainWindow& w,
+                                             const std::filesystem::path& rec,
+                                             CalibrationOutcome::Kind kind) {
+    w.show();
+    open_and_wait(w, rec);
+    auto* page = w.calibration();
+    w.tabs()->setCurrentWidget(page);
+    page->findChild<QComboBox*>(QStringLiteral("calibrationKind"))
+        ->setCurrentIndex(static_cast<int>(kind));
+    return page;
+}
+
 void press_fit(imuwb::ui::CalibrationPage* page) {
     auto* fit = page->findChild<QPushButton*>(QStringLiteral("calibrationFit"));
     ASSERT_NE(fit, nullptr);
@@ -125,20 +149,9 @@ TEST(CalibrationPage, ATumbleIsFittedShownSavedReportedAppliedAndRolledBack) {
 
 TEST(CalibrationPage, AMultiPositionRunGivesRegisters25And84ReadyToApply) {
     imuwb::test::ui_app();
-    const auto dir = imuwb::test::scratch_dir("ui_calibration_imu");
-    const auto rec = dir / "poses.imuwb";
-    ASSERT_EQ(
-        imuwb::test::imuwb_run({"simulate", "--duration", "120", "--rate", "100", "--type", "IMU",
-                                "--noise", "poses=16,accel_m_xx=1.01", "--out", rec.string()})
-            .code,
-        0);
+    const auto rec = simulated("imu", "120", "100", "IMU", "poses=16,accel_m_xx=1.01");
     imuwb::ui::MainWindow w(nullptr, options());
-    w.show();
-    open_and_wait(w, rec);
-    auto* page = w.calibration();
-    w.tabs()->setCurrentWidget(page);
-    page->findChild<QComboBox*>(QStringLiteral("calibrationKind"))
-        ->setCurrentIndex(static_cast<int>(CalibrationOutcome::Kind::Imu));
+    auto* page = calibration_page(w, rec, CalibrationOutcome::Kind::Imu);
     press_fit(page);
     const auto& c = page->outcome()->imu;
     ASSERT_EQ(c.status, imuwb::Status::Ok) << c.message;
@@ -148,28 +161,17 @@ TEST(CalibrationPage, AMultiPositionRunGivesRegisters25And84ReadyToApply) {
     EXPECT_TRUE(page->findChild<QPushButton*>(QStringLiteral("calibrationApply"))->isEnabled());
     ASSERT_EQ(page->plots().size(), 1u);
     EXPECT_EQ(page->plots().front()->chart()->series().size(), 1);
-    EXPECT_NE(page->summary().indexOf(QStringLiteral("$VNWRG,25")), -1)
-        << page->summary().toStdString() << page->calibrationJson().dump().substr(0, 300);
+    EXPECT_NE(page->summary().indexOf(QStringLiteral("$VNWRG,25")), -1);
     EXPECT_TRUE(w.close());
 }
 
 TEST(CalibrationPage, AWarmUpGivesTheBiasAgainstTemperatureAndAStillUnitCannotBeTrusted) {
     imuwb::test::ui_app();
-    const auto dir = imuwb::test::scratch_dir("ui_calibration_temp");
-    const auto rec = dir / "warm.imuwb";
-    ASSERT_EQ(imuwb::test::imuwb_run({"simulate", "--duration", "1800", "--rate", "20", "--type",
-                                      "IMU", "--noise", "warmup=15,warmup_tau=600,gyro_x.tc=2e-4",
-                                      "--out", rec.string()})
-                  .code,
-              0);
+    const auto rec =
+        simulated("temp", "1800", "20", "IMU", "warmup=15,warmup_tau=600,gyro_x.tc=2e-4");
     imuwb::ui::MainWindow w(nullptr, options());
-    w.show();
-    open_and_wait(w, rec);
-    auto* page = w.calibration();
-    w.tabs()->setCurrentWidget(page);
+    auto* page = calibration_page(w, rec, CalibrationOutcome::Kind::Temperature);
     auto* kind = page->findChild<QComboBox*>(QStringLiteral("calibrationKind"));
-    ASSERT_NE(kind, nullptr);
-    kind->setCurrentIndex(static_cast<int>(CalibrationOutcome::Kind::Temperature));
     press_fit(page);
     const auto& t = page->outcome()->temp;
     ASSERT_EQ(t.status, imuwb::Status::Ok) << t.message;
