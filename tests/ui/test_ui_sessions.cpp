@@ -189,6 +189,19 @@ TEST(SessionAnalysis, SelectedRangeIsWhatTheAllanAndTableUse) {
     EXPECT_EQ(plot->curveCount(), 3);  // gyro x, y, z overlaid
     EXPECT_GT(plot->errorBarCount(), 30);
     EXPECT_GE(plot->asymptoteCount(), 3);  // at least N of every axis
+    // The term labels of three overlaid axes (N x, N y, N z at about the same place, ...): drawn
+    // where no two overlap, all inside the plot area (issue 11: they ran into each other).
+    w.tabs()->setCurrentWidget(w.allan());
+    plot->resize(900, 600);
+    (void)plot->grab();  // paints, placing the labels
+    const auto& rects = plot->labelRects();
+    EXPECT_GE(rects.size(), 3u);
+    const QRectF area = plot->chart()->plotArea();
+    for (std::size_t i = 0; i < rects.size(); ++i) {
+        EXPECT_TRUE(area.contains(rects[i])) << i;
+        for (std::size_t k = i + 1; k < rects.size(); ++k)
+            EXPECT_FALSE(rects[i].intersects(rects[k])) << i << " and " << k;
+    }
     EXPECT_TRUE(plot->pointText(0, 0).contains(QStringLiteral("tau")));
     EXPECT_TRUE(plot->pointText(0, 0).contains(QStringLiteral("noise type")));
     // Each asymptote is drawn solid only over the span it was read from.

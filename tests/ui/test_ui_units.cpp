@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "imuwb/common/axis_ticks.hpp"
+#include "imuwb/common/label_layout.hpp"
 
 #include "decimator.hpp"
 #include "display_units.hpp"
@@ -182,4 +183,30 @@ TEST(AxisTicks, SiPrefixPutsTheValuesBetweenOneAndAThousand) {
     EXPECT_EQ(prefix_for(9.81).symbol, "");
     EXPECT_EQ(prefix_for(0.0).symbol, "");
     EXPECT_EQ(prefix_for(4500.0).symbol, "k");
+}
+
+// Labels next to points (imuwb/common/label_layout.hpp): nine anchors on top of one another (the
+// N, B and K of three overlaid axes read off at the same tau) get nine boxes that do not overlap
+// and stay inside the area; one at the right edge is pulled in.
+TEST(LabelLayout, CrowdedAnchorsGetBoxesThatNeverOverlap) {
+    namespace L = imuwb::labels;
+    const L::Box area{0, 0, 400, 300};
+    std::vector<L::Wanted> wanted;
+    for (int i = 0; i < 9; ++i)
+        wanted.push_back({200.0 + (i % 3), 150.0 + (i / 3), 40.0, 12.0});
+    wanted.push_back({398.0, 5.0, 60.0, 12.0});
+    const auto boxes = L::place(wanted, area);
+    ASSERT_EQ(boxes.size(), wanted.size());
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        EXPECT_TRUE(L::inside(boxes[i], area)) << i;
+        for (std::size_t k = i + 1; k < boxes.size(); ++k)
+            EXPECT_EQ(L::overlap_area(boxes[i], boxes[k]), 0.0) << i << " and " << k;
+    }
+    // Each stays near its anchor (within a few label heights).
+    for (std::size_t i = 0; i + 1 < boxes.size(); ++i)
+        EXPECT_LT(std::fabs(boxes[i].y + 6 - wanted[i].ay), 8 * 12.0) << i;
+    // A lone label goes right and above its point.
+    const auto one = L::place({{100, 100, 30, 10}}, area, 4);
+    EXPECT_DOUBLE_EQ(one[0].x, 104);
+    EXPECT_DOUBLE_EQ(one[0].y, 86);
 }

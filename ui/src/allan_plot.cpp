@@ -1,5 +1,9 @@
 #include "allan_plot.hpp"
 
+#include <QFontMetricsF>
+
+#include "imuwb/common/label_layout.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -354,11 +358,24 @@ void AllanPlot::paintOverlay(QPainter& painter) {
     QFont f = painter.font();
     f.setPointSizeF(f.pointSizeF() * 0.85);
     painter.setFont(f);
+    // Placed so that no two overlap (common/label_layout.hpp, as the report does).
+    const QFontMetricsF fm(f);
+    std::vector<labels::Wanted> wanted;
+    std::vector<const Label*> shown;
     for (const auto& l : labels_) {
         const QPointF at = chart()->mapToPosition(l.at, curves_.front().points);
         if (!area.contains(at)) continue;
-        painter.setPen(l.colour);
-        painter.drawText(at + QPointF(6, -6), l.text);
+        wanted.push_back({at.x(), at.y(), fm.horizontalAdvance(l.text), fm.height()});
+        shown.push_back(&l);
+    }
+    const auto boxes =
+        labels::place(wanted, {area.x(), area.y(), area.width(), area.height()}, 5.0);
+    label_rects_.clear();
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        const QRectF r(boxes[i].x, boxes[i].y, boxes[i].w, boxes[i].h);
+        label_rects_.push_back(r);
+        painter.setPen(shown[i]->colour);
+        painter.drawText(r, Qt::AlignLeft | Qt::AlignVCenter, shown[i]->text);
     }
 }
 

@@ -30,6 +30,8 @@ class AllanPlot : public PlotView {
                      double scale, const QString& title);
     int curveCount() const { return static_cast<int>(curves_.size()); }
     int asymptoteCount() const { return asymptotes_; }
+    // Where the last paint put the term labels (device coordinates): never overlapping.
+    const std::vector<QRectF>& labelRects() const { return label_rects_; }
     int periodicCount() const { return periodic_; }
     // The fitted model's own curves (one per channel with a fit) and the tau spans where the
     // model does not explain its curve (shaded; noise::ModelAdequacy).
@@ -73,6 +75,7 @@ class AllanPlot : public PlotView {
     std::shared_ptr<const pipeline::AnalysisReport> report_;
     std::vector<Curve> curves_;
     std::vector<Label> labels_;
+    mutable std::vector<QRectF> label_rects_;  // where the last paint put them
     QLogValueAxis* x_ = nullptr;
     QLogValueAxis* y_ = nullptr;
     QString unit_;

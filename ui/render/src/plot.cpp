@@ -3,6 +3,7 @@
 
 #include "fonts.hpp"
 #include "imuwb/common/axis_ticks.hpp"
+#include "imuwb/common/label_layout.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -359,6 +360,8 @@ void draw_plot(QPainter& painter, const QRectF& rect, const Plot& plot) {
         }
     }
     // Asymptotes.
+    std::vector<labels::Wanted> wanted;
+    std::vector<const Asymptote*> wanted_of;
     for (const auto& a : plot.asymptotes) {
         if (!(a.x_hi > a.x_lo) || !std::isfinite(a.coefficient) || a.coefficient <= 0) continue;
         LineSeries l;
@@ -372,14 +375,19 @@ void draw_plot(QPainter& painter, const QRectF& rect, const Plot& plot) {
         painter.setPen(pen(a.color, 0.7, s, true));
         draw_polyline(painter, mx, my, l, xlog, ylog);
         const double ye = l.y.back();
-        if (std::isfinite(ye) && (!ylog || ye > 0)) {
-            painter.setPen(a.color);
-            const double w = fm.horizontalAdvance(a.label);
-            double px = mx(a.x_hi) + gap / 2, py = my(ye);
-            if (px + w > area.right()) px = mx(a.x_hi) - w - gap / 2;
-            py = std::clamp(py, area.top() + fm.height(), area.bottom() - gap);
-            painter.drawText(QPointF(px, py), a.label);
+        if (std::isfinite(ye) && (!ylog || ye > 0) && !a.label.isEmpty()) {
+            wanted.push_back({mx(a.x_hi), my(ye), fm.horizontalAdvance(a.label), fm.height()});
+            wanted_of.push_back(&a);
         }
+    }
+    // Their labels at the right ends, placed so that no two overlap (common/label_layout.hpp,
+    // as the workstation's Allan plot does).
+    const auto boxes =
+        labels::place(wanted, {area.x(), area.y(), area.width(), area.height()}, gap / 2);
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        painter.setPen(wanted_of[i]->color);
+        painter.drawText(QRectF(boxes[i].x, boxes[i].y, boxes[i].w, boxes[i].h),
+                         Qt::AlignLeft | Qt::AlignVCenter, wanted_of[i]->label);
     }
     painter.restore();
 
