@@ -213,3 +213,52 @@ TEST(UserInput, TheWheelOverAnUnfocusedDeviceSettingScrollsThePanelInstead) {
     wheel(rate, rate->rect().center(), -1);
     EXPECT_NE(rate->currentIndex(), 1) << "a focused box ignored the wheel";
 }
+
+// The analysis range set by dragging on a time plot (issue 11, item 3): Shift + drag from 300 s to
+// 900 s of the shared MATLAB recording, with real mouse events, and the analysis reruns on it.
+TEST(UserInput, ShiftDragOnATimePlotSetsTheAnalysisRange) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(mat, "matlab/stationary_imu_data.mat");
+    MainWindow w(nullptr, analysis_only());
+    w.resize(1280, 720);
+    w.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    w.openFile(QString::fromStdString(mat.string()));
+    ASSERT_TRUE(wait_analysed(w, mat)) << w.statusText().toStdString();
+    w.tabs()->setCurrentWidget(w.overview());
+    const auto plots = shown_plots(w);
+    ASSERT_FALSE(plots.empty());
+    TimeSeriesPlot* p = plots.front();
+    p->resetZoom();
+    QApplication::processEvents();
+    const auto at = [&](double t) {
+        const QPointF scene = p->chart()->mapToScene(p->chart()->mapToPosition(
+            QPointF(t, p->yAxis()->min() + 0.5 * (p->yAxis()->max() - p->yAxis()->min())),
+            p->series(0)));
+        return p->mapFromScene(scene);
+    };
+    const QPoint a = at(300.0), b = at(900.0);
+    ASSERT_LT(a.x(), b.x());
+    // One pixel of the axis, in seconds: how close a drag can land.
+    const double px_s = (p->visibleEnd() - p->visibleBegin()) / p->chart()->plotArea().width();
+    QTest::mousePress(p->viewport(), Qt::LeftButton, Qt::ShiftModifier, a);
+    QTest::mouseMove(p->viewport(), QPoint((a.x() + b.x()) / 2, a.y()));
+    QTest::mouseMove(p->viewport(), b);
+    QTest::mouseRelease(p->viewport(), Qt::LeftButton, Qt::ShiftModifier, b);
+    ASSERT_TRUE(w.overview()->selectionBegin().has_value());
+    EXPECT_NEAR(*w.overview()->selectionBegin(), 300.0, 2 * px_s);
+    EXPECT_NEAR(*w.overview()->selectionEnd(), 900.0, 2 * px_s);
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] {
+            const auto r = w.document()->report();
+            return !w.document()->busy() && r && std::abs(r->t_begin - 300.0) < 2 * px_s;
+        },
+        kLoadTimeoutMs))
+        << w.statusText().toStdString();
+    EXPECT_NEAR(w.document()->report()->t_end, 900.0, 2 * px_s);
+    // Without Shift the same drag zooms, and leaves the range alone.
+    QTest::mousePress(p->viewport(), Qt::LeftButton, Qt::NoModifier, at(400.0));
+    QTest::mouseMove(p->viewport(), at(600.0));
+    QTest::mouseRelease(p->viewport(), Qt::LeftButton, Qt::NoModifier, at(600.0));
+    EXPECT_NEAR(*w.overview()->selectionBegin(), 300.0, 2 * px_s);
+}

@@ -75,6 +75,7 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
         auto* p = new TimeSeriesPlot(group_title(g));
         p->setObjectName(QStringLiteral("overviewPlot%1").arg(static_cast<int>(g)));
         connect(p, &TimeSeriesPlot::visibleRangeChanged, this, &OverviewView::syncRange);
+        connect(p, &TimeSeriesPlot::rangeDragged, this, &OverviewView::setSelection);
         plots_[g] = p;
         plots_layout->addWidget(p);
         p->hide();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <QChart>
+#include <QMouseEvent>
 #include <QPainter>
 
 #include "imuwb/common/axis_ticks.hpp"
@@ -12,6 +13,9 @@ namespace imuwb::ui {
 
 TimeSeriesPlot::TimeSeriesPlot(const QString& title, QWidget* parent)
     : PlotView(parent), title_(title) {
+    setToolTip(
+        tr("Drag to zoom, Shift + drag to set the analysis range, Ctrl + drag or the middle "
+           "button to pan, right click to see the whole record"));
     auto* c = new QChart;
     c->setTitle(title);
     c->legend()->setAlignment(Qt::AlignRight);
@@ -147,9 +151,59 @@ void TimeSeriesPlot::resizeEvent(QResizeEvent* event) {
     refresh();
 }
 
+double TimeSeriesPlot::timeAt(const QPointF& pos) const {
+    const QPointF scene = mapToScene(pos.toPoint());
+    const QPointF v = chart()->mapToValue(chart()->mapFromScene(scene));
+    return std::clamp(v.x(), full0_, full1_);
+}
+
+void TimeSeriesPlot::mousePressEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier)) {
+        drag0_ = timeAt(event->position());
+        drag1_ = *drag0_;
+        event->accept();
+        return;
+    }
+    PlotView::mousePressEvent(event);
+}
+
+void TimeSeriesPlot::mouseMoveEvent(QMouseEvent* event) {
+    if (drag0_) {
+        drag1_ = timeAt(event->position());
+        viewport()->update();
+        event->accept();
+        return;
+    }
+    PlotView::mouseMoveEvent(event);
+}
+
+void TimeSeriesPlot::mouseReleaseEvent(QMouseEvent* event) {
+    if (drag0_ && event->button() == Qt::LeftButton) {
+        drag1_ = timeAt(event->position());
+        const double a = std::min(*drag0_, drag1_), b = std::max(*drag0_, drag1_);
+        drag0_.reset();
+        viewport()->update();
+        event->accept();
+        // A click without a drag is no range.
+        if (b - a > 1e-6 * std::max(1.0, full1_ - full0_)) emit rangeDragged(a, b);
+        return;
+    }
+    PlotView::mouseReleaseEvent(event);
+}
+
 void TimeSeriesPlot::paintOverlay(QPainter& painter) {
-    if (!(sel1_ > sel0_) || series_.isEmpty()) return;
+    if (series_.isEmpty()) return;
     const QRectF area = chart()->plotArea();
+    if (drag0_) {  // the range being marked
+        const double xa = chart()->mapToPosition(QPointF(*drag0_, 0), series_.first()).x();
+        const double xb = chart()->mapToPosition(QPointF(drag1_, 0), series_.first()).x();
+        QColor c = palette().color(QPalette::Highlight);
+        c.setAlpha(70);
+        painter.fillRect(
+            QRectF(QPointF(std::min(xa, xb), area.top()), QPointF(std::max(xa, xb), area.bottom())),
+            c);
+    }
+    if (!(sel1_ > sel0_)) return;
     const double xa = chart()->mapToPosition(QPointF(sel0_, 0), series_.first()).x();
     const double xb = chart()->mapToPosition(QPointF(sel1_, 0), series_.first()).x();
     QRectF band(QPointF(std::max(area.left(), xa), area.top()),

@@ -1,8 +1,10 @@
 #pragma once
 // A time-series plot of a loaded session: one line per channel, decimated to the plot width for
 // the visible range on every zoom or pan (one replace() per series), the y axis fitted to what is
-// visible, and the analysis selection drawn as a shaded band.
+// visible, and the analysis selection drawn as a shaded band. Shift + drag marks a new analysis
+// range (rangeDragged); a plain drag zooms, Ctrl + drag pans, as on every plot.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,10 +49,15 @@ class TimeSeriesPlot : public PlotView {
 
   signals:
     void visibleRangeChanged(double t0, double t1);
+    // Shift + drag across the plot: the analysis range the user marked (t0 < t1, seconds).
+    void rangeDragged(double t0, double t1);
 
   protected:
     void paintOverlay(QPainter& painter) override;
     void resizeEvent(QResizeEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
 
   private:
     void onRangeChanged(double t0, double t1);
@@ -66,6 +73,10 @@ class TimeSeriesPlot : public PlotView {
     QString unit_;
     QString shown_prefix_;
     bool refreshing_ = false;
+    // A Shift-drag in progress: where it started and where it is, in seconds.
+    std::optional<double> drag0_;
+    double drag1_ = 0.0;
+    double timeAt(const QPointF& pos) const;
 };
 
 // Round ticks on a value axis by the shared rules (imuwb/common/axis_ticks.hpp).
