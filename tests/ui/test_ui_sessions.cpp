@@ -9,6 +9,8 @@
 #include <string>
 
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QTableWidget>
 
@@ -18,6 +20,7 @@
 #include "allan_view.hpp"
 #include "cli/cli.hpp"
 #include "main_window.hpp"
+#include "open_options_dialog.hpp"
 #include "overview_view.hpp"
 #include "parameter_view.hpp"
 #include "ui_test_util.hpp"
@@ -346,3 +349,52 @@ TEST(SessionAnalysis, BadFileGivesAClearMessageAndKeepsTheWindowUsable) {
 }
 
 }  // namespace
+
+// File > Open with Options (issue 11, item 5): the settings a loader's warning names. A bare
+// column of numbers in deg/s at 100 Hz: without options it loads at the 40 Hz guess as an
+// unknown quantity and the Session panel points to the dialog; with rate 100, gyro and deg/s it
+// is a 100 Hz gyro channel in rad/s. A bad MATLAB column layout is refused before loading.
+TEST(SessionAnalysis, OpenWithOptionsSetsWhatTheWarningsName) {
+    imuwb::test::ui_app();
+    const auto dir = imuwb::test::scratch_dir("ui_open_options");
+    const auto file = dir / "column.txt";
+    {
+        std::ofstream f(file);
+        for (int i = 0; i < 2000; ++i)
+            f << (i % 2 ? "0.5\n" : "-0.5\n");
+    }
+    MainWindow w(nullptr, analysis_only());
+    w.show();
+    w.openFile(QString::fromStdString(file.string()));
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] { return w.document()->session() && !w.document()->loading(); }, 60000));
+    const auto plain = w.document()->session();
+    EXPECT_NEAR(plain->rate_hz, 40.0, 1e-9);
+    imuwb::ui::OpenOptionsDialog d(QString::fromStdString(file.string()));
+    d.rateBox()->setValue(100.0);
+    d.quantityBox()->setCurrentIndex(1);  // gyro
+    d.unitEdit()->setText(QStringLiteral("deg/s"));
+    QString why;
+    auto req = d.request(&why);
+    ASSERT_TRUE(req) << why.toStdString();
+    w.openRequest(*req);
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] {
+            const auto s = w.document()->session();
+            return s && s != plain && !w.document()->loading();
+        },
+        60000));
+    const auto s = w.document()->session();
+    EXPECT_NEAR(s->rate_hz, 100.0, 1e-9);
+    ASSERT_FALSE(s->channels.empty());
+    EXPECT_EQ(s->channels.front().quantity, imuwb::session::Quantity::AngularRate);
+    EXPECT_NEAR(std::fabs(s->channels.front().values.front()), 0.5 * M_PI / 180.0, 1e-12);
+    // Refused, saying which field and why, before anything is loaded.
+    d.matColumnsEdit()->setText(QStringLiteral("time,gyro_x,nonsense_q"));
+    EXPECT_FALSE(d.request(&why));
+    EXPECT_TRUE(why.startsWith(QStringLiteral("MATLAB columns:"))) << why.toStdString();
+    d.matColumnsEdit()->clear();
+    d.quantityBox()->setCurrentIndex(0);
+    EXPECT_FALSE(d.request(&why));  // a unit without a quantity
+    EXPECT_TRUE(why.startsWith(QStringLiteral("in unit:"))) << why.toStdString();
+}

@@ -159,6 +159,15 @@ void MainWindow::openFile(const QString& path) {
     doc_->open(path);
 }
 
+void MainWindow::openRequest(const LoadRequest& r) {
+    if (!QFileInfo::exists(r.path)) {
+        status_->setText(tr("%1: no such file").arg(r.path));
+        info_->setPlainText(status_->text());
+        return;
+    }
+    doc_->open(r.path, r.options, r.quantity, r.unit);
+}
+
 bool MainWindow::openSampleSession() {
     const auto p = sim::sample_session_path();
     if (p.empty()) {
@@ -213,8 +222,15 @@ void MainWindow::showSessionInfo() {
     for (const auto& c : s->channels)
         chans << QString::fromStdString(c.name);
     lines << tr("channels: %1").arg(chans.join(QStringLiteral(", ")));
-    for (const auto& w : session::collapse_warnings(r.warnings))
+    bool names_an_option = false;
+    for (const auto& w : session::collapse_warnings(r.warnings)) {
         lines << tr("warning: %1").arg(QString::fromStdString(w));
+        // The settings the loaders' warnings name (--rate, --mat-columns, --time-column, ...).
+        for (const char* o : {"--rate", "give the rate", "--mat-columns", "--time-column",
+                              "--time-unit", "--quantity", "--topic", "--variable"})
+            names_an_option = names_an_option || w.find(o) != std::string::npos;
+    }
+    if (names_an_option) lines << tr("These settings are in File > Open with Options.");
     info_->setPlainText(lines.join(QLatin1Char('\n')));
     status_->setText(lines.front());
 }

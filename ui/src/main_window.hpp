@@ -11,6 +11,7 @@
 #include <QTabWidget>
 #include <QTimer>
 
+#include "open_options_dialog.hpp"
 #include "session_document.hpp"
 
 class QPlainTextEdit;
@@ -39,6 +40,8 @@ class MainWindow : public QMainWindow {
     ~MainWindow() override;
 
     void openFile(const QString& path);
+    // The file with the loader options of File > Open with Options.
+    void openRequest(const LoadRequest& request);
     // Offers the bundled sample session (loads it); false when it is not installed.
     bool openSampleSession();
     SessionDocument* document() const { return doc_; }
@@ -89,6 +92,7 @@ class MainWindow : public QMainWindow {
     void exportReportDialog();
     void exportSessionDialog();
     void openDialog();
+    void openWithOptionsDialog();
 
     WindowOptions options_;
     SessionDocument* doc_ = nullptr;

@@ -42,6 +42,9 @@ void MainWindow::buildMenus() {
     QAction* open = file->addAction(tr("&Open..."), this, &MainWindow::openDialog);
     open->setShortcut(QKeySequence::Open);
     open->setObjectName(QStringLiteral("actionOpen"));
+    QAction* with =
+        file->addAction(tr("Open with &Options..."), this, &MainWindow::openWithOptionsDialog);
+    with->setObjectName(QStringLiteral("actionOpenWithOptions"));
     recent_ = file->addMenu(tr("Open &Recent"));
     recent_->setObjectName(QStringLiteral("menuRecent"));
     file->addAction(tr("Open the &Sample Session"), this, [this] { openSampleSession(); });
@@ -90,6 +93,12 @@ void MainWindow::buildMenus() {
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&About IMU Workbench"), this, &MainWindow::showAbout);
     help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
+}
+
+void MainWindow::openWithOptionsDialog() {
+    OpenOptionsDialog d(doc_->path(), this);
+    if (d.exec() != QDialog::Accepted) return;
+    if (const auto r = d.request()) openRequest(*r);
 }
 
 void MainWindow::openDialog() {

@@ -1,5 +1,7 @@
 #include "session_document.hpp"
 
+#include "imuwb/pipeline/quantity.hpp"
+
 #include <QtConcurrent>
 
 namespace imuwb::ui {
@@ -24,7 +26,8 @@ ProgressFn SessionDocument::progressFn() {
     };
 }
 
-void SessionDocument::open(const QString& path, io::OpenOptions options) {
+void SessionDocument::open(const QString& path, io::OpenOptions options,
+                           std::optional<session::Quantity> quantity, std::string unit) {
     pending_.reset();
     cancelAndWait();
     cancel_ = std::make_shared<std::atomic<bool>>(false);
@@ -34,8 +37,17 @@ void SessionDocument::open(const QString& path, io::OpenOptions options) {
     const std::string p = path.toStdString();
     load_active_ = true;
     analysis_active_ = false;
-    load_watcher_.setFuture(
-        QtConcurrent::run([p, options] { return io::open_session(p, options); }));
+    load_watcher_.setFuture(QtConcurrent::run([p, options, quantity, unit] {
+        auto r = io::open_session(p, options);
+        if (r.ok() && quantity) {
+            try {
+                pipeline::assign_quantity(r.session, {}, *quantity, unit);
+            } catch (const std::invalid_argument& e) {
+                return session::load_error(p + ": " + e.what());
+            }
+        }
+        return r;
+    }));
     poll_.start();
     emit loadStarted(path);
     emit busyChanged(true);

@@ -25,8 +25,11 @@ class SessionDocument : public QObject {
     explicit SessionDocument(QObject* parent = nullptr);
     ~SessionDocument() override;
 
-    // Starts loading; a load or analysis in progress is cancelled first.
-    void open(const QString& path, io::OpenOptions options = {});
+    // Starts loading; a load or analysis in progress is cancelled first. `quantity`: every
+    // channel of an unknown quantity measures it, read in `unit` (empty: SI), as the CLI's
+    // --quantity/--unit (a bare column of numbers).
+    void open(const QString& path, io::OpenOptions options = {},
+              std::optional<session::Quantity> quantity = std::nullopt, std::string unit = {});
     // Starts (or queues) an analysis of the loaded session.
     void analyze(const pipeline::AnalyzeOptions& options);
     // Cancels whatever runs (asynchronously: the finished signal follows).
