@@ -1,7 +1,7 @@
 // An offscreen screenshot of each main view of the real window (Live against the Simulated
-// VN-100, Overview, Allan and Parameters of a real recording). Written to IMUWB_SCREENSHOT_DIR
-// when set (docs/screenshots/ is made that way), else to the test's scratch folder; each image
-// must have the window's size and not be blank.
+// VN-100, Overview, Allan and Parameters of a real recording, Calibration of a simulated tumble).
+// Written to IMUWB_SCREENSHOT_DIR when set (docs/screenshots/ is made that way), else to the test's
+// scratch folder; each image must have the window's size and not be blank.
 #include <cstdlib>
 #include <filesystem>
 
@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include "../render/cli_run.hpp"
 #include "allan_view.hpp"
+#include "calibration_page.hpp"
 #include "live_page.hpp"
 #include "main_window.hpp"
 #include "overview_view.hpp"
@@ -67,6 +69,27 @@ TEST(Screenshots, EachMainViewRendersOffscreen) {
         EXPECT_EQ(back.size(), w.size()) << v.name;
         EXPECT_GT(colours(back), 20) << v.name << " looks blank";
     }
+    // The Calibration page on a tumble of a unit with a known hard and soft iron (simulated).
+    const auto tumble = imuwb::test::scratch_dir("ui_screenshots_tumble") / "tumble.imuwb";
+    ASSERT_EQ(imuwb::test::imuwb_run({"simulate", "--duration", "30", "--rate", "100", "--noise",
+                                      "tumble=90,hard_x_uT=12,hard_y_uT=-7,soft_xy=0.05", "--out",
+                                      tumble.string()})
+                  .code,
+              0);
+    w.openFile(QString::fromStdString(tumble.string()));
+    ASSERT_TRUE(imuwb::test::wait_for(
+        [&] { return w.document()->session() && !w.document()->loading(); }, 60000));
+    w.tabs()->setCurrentWidget(w.calibration());
+    bool fitted = false;
+    QObject::connect(w.calibration(), &imuwb::ui::CalibrationPage::fitted, &w,
+                     [&] { fitted = true; });
+    w.calibration()->fit();
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return fitted; }, 30000));
+    QTest::qWait(300);
+    const QImage img = w.grab().toImage();
+    const auto path = dir / "calibration.png";
+    ASSERT_TRUE(img.save(QString::fromStdString(path.string())));
+    EXPECT_GT(colours(QImage(QString::fromStdString(path.string()))), 20) << "calibration.png";
     w.close();
 }
 

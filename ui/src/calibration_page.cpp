@@ -17,6 +17,7 @@
 #include <QScatterSeries>
 #include <QSplitter>
 #include <QStackedWidget>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <QtConcurrent>
@@ -26,6 +27,7 @@
 #include "imuwb/render/calibration_report.hpp"
 #include "plot_view.hpp"
 #include "session_document.hpp"
+#include "time_series_plot.hpp"
 
 namespace imuwb::ui {
 namespace {
@@ -89,8 +91,28 @@ QLineSeries* curve(const std::vector<Eigen::Vector3d>& pts, int ax, int ay, cons
     return s;
 }
 
-// Both axes over the same span, so that a circle looks round.
-void square_axes(QChart* chart, const QString& xl, const QString& yl) {
+// Axes of a projection, ranged by fit_aspect.
+void add_axes(QChart* chart, const QString& xl, const QString& yl) {
+    auto* ax = new QValueAxis;
+    auto* ay = new QValueAxis;
+    ax->setTitleText(xl);
+    ay->setTitleText(yl);
+    chart->addAxis(ax, Qt::AlignBottom);
+    chart->addAxis(ay, Qt::AlignLeft);
+    for (auto* a : chart->series()) {
+        a->attachAxis(ax);
+        a->attachAxis(ay);
+    }
+}
+
+// One data unit is as long on x as on y (a circle looks round), the data centred, round ticks.
+void fit_aspect(PlotView* view) {
+    QChart* chart = view->chart();
+    const auto xs = chart->axes(Qt::Horizontal), ys = chart->axes(Qt::Vertical);
+    if (xs.isEmpty() || ys.isEmpty()) return;
+    auto* ax = qobject_cast<QValueAxis*>(xs.front());
+    auto* ay = qobject_cast<QValueAxis*>(ys.front());
+    if (!ax || !ay) return;
     double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
     for (auto* a : chart->series())
         for (const QPointF& p : static_cast<QXYSeries*>(a)->points()) {
@@ -99,22 +121,20 @@ void square_axes(QChart* chart, const QString& xl, const QString& yl) {
             ylo = std::min(ylo, p.y());
             yhi = std::max(yhi, p.y());
         }
-    if (!(xhi >= xlo)) xlo = -1, xhi = 1, ylo = -1, yhi = 1;
-    const double half = 0.55 * std::max({xhi - xlo, yhi - ylo, 1e-6});
-    auto* ax = new QValueAxis;
-    auto* ay = new QValueAxis;
-    ax->setTitleText(xl);
-    ay->setTitleText(yl);
-    ax->setRange(0.5 * (xlo + xhi) - half, 0.5 * (xlo + xhi) + half);
-    ay->setRange(0.5 * (ylo + yhi) - half, 0.5 * (ylo + yhi) + half);
-    ax->setTickCount(5);
-    ay->setTickCount(5);
-    chart->addAxis(ax, Qt::AlignBottom);
-    chart->addAxis(ay, Qt::AlignLeft);
-    for (auto* a : chart->series()) {
-        a->attachAxis(ax);
-        a->attachAxis(ay);
-    }
+    if (!(xhi >= xlo) || !(yhi >= ylo)) return;
+    const QRectF area = chart->plotArea();
+    const double aspect =
+        area.height() > 10 && area.width() > 10 ? area.width() / area.height() : 1;
+    double hx = 0.55 * std::max({xhi - xlo, 1e-6}), hy = 0.55 * std::max({yhi - ylo, 1e-6});
+    if (hx / hy < aspect)
+        hx = hy * aspect;
+    else
+        hy = hx / aspect;
+    const double cx = 0.5 * (xlo + xhi), cy = 0.5 * (ylo + yhi);
+    apply_ticks(ax, cx - hx, cx + hx, 5);
+    apply_ticks(ay, cy - hy, cy + hy, 5);
+    ax->setRange(cx - hx, cx + hx);
+    ay->setRange(cy - hy, cy + hy);
 }
 
 }  // namespace
@@ -363,10 +383,21 @@ void CalibrationPage::showMag() {
             scatter(o.raw_gauss, ax, ay, &o.mag, tr("corrected"), QColor(40, 90, 180)));
         chart->addSeries(curve(calib::central_section(o.mag, ax, ay, false), ax, ay, tr("|B| = F"),
                                QColor(230, 140, 20)));
-        square_axes(chart, tr("%1 (G)").arg(names[ax]), tr("%1 (G)").arg(names[ay]));
+        add_axes(chart, tr("%1 (G)").arg(names[ax]), tr("%1 (G)").arg(names[ay]));
         chart->legend()->setVisible(i == 0);
         mag_plots_[static_cast<std::size_t>(i)]->adoptChart(chart);
+        fit_aspect(mag_plots_[static_cast<std::size_t>(i)]);
     }
+}
+
+void CalibrationPage::resizeEvent(QResizeEvent* event) {
+    QWidget::resizeEvent(event);
+    // The plot areas have their new size once the layout has run: re-range then.
+    QTimer::singleShot(0, this, [this] {
+        if (outcome_ && stack_->currentIndex() == 0)
+            for (auto* v : mag_plots_)
+                fit_aspect(v);
+    });
 }
 
 void CalibrationPage::showTemperature() {

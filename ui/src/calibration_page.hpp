@@ -78,6 +78,9 @@ class CalibrationPage : public QWidget {
     void fitted();
     void applyFinished(bool ok);
 
+  protected:
+    void resizeEvent(QResizeEvent* event) override;
+
   private:
     void onFitFinished();
     void showOutcome();
