@@ -340,9 +340,6 @@ void AllanPlot::paintOverlay(QPainter& painter) {
         QColor band = palette().color(QPalette::Highlight);
         band.setAlpha(40);
         painter.fillRect(QRectF(QPointF(x0, area.top()), QPointF(x1, area.bottom())), band);
-        painter.setPen(palette().color(QPalette::WindowText));
-        painter.drawText(QPointF(x0 + 3, area.top() + 14),
-                         tr("model misfit (%1)").arg(QString::fromStdString(f.channel)));
     }
     for (const auto& c : curves_) {
         painter.setPen(QPen(c.colour, 1.0));
@@ -362,6 +359,19 @@ void AllanPlot::paintOverlay(QPainter& painter) {
     const QFontMetricsF fm(f);
     std::vector<labels::Wanted> wanted;
     std::vector<const Label*> shown;
+    // The misfit bands' names first, at the top of their bands, then the terms.
+    std::vector<Label> band_labels;
+    for (const auto& m : misfits_) {
+        const double x0 =
+            chart()->mapToPosition(QPointF(m.tau_lo / 1.08, 1.0), curves_.front().points).x();
+        band_labels.push_back({QPointF(x0, area.top() + fm.height() + 4),
+                               tr("model misfit (%1)").arg(QString::fromStdString(m.channel)),
+                               palette().color(QPalette::WindowText)});
+    }
+    for (const auto& l : band_labels) {  // anchors in device coordinates already
+        wanted.push_back({l.at.x(), l.at.y(), fm.horizontalAdvance(l.text), fm.height()});
+        shown.push_back(&l);
+    }
     for (const auto& l : labels_) {
         const QPointF at = chart()->mapToPosition(l.at, curves_.front().points);
         if (!area.contains(at)) continue;
