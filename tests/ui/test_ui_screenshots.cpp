@@ -5,11 +5,13 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <QAction>
 #include <QImage>
 
 #include <gtest/gtest.h>
 
 #include "../render/cli_run.hpp"
+#include "allan_plot.hpp"
 #include "allan_view.hpp"
 #include "calibration_page.hpp"
 #include "live_page.hpp"
@@ -69,6 +71,40 @@ TEST(Screenshots, EachMainViewRendersOffscreen) {
         EXPECT_EQ(back.size(), w.size()) << v.name;
         EXPECT_GT(colours(back), 20) << v.name << " looks blank";
     }
+    // Every page also at 1280x720 and in the dark theme (the files are in the scratch folder):
+    // the window takes the size (the stacked plots scroll rather than hold it taller than the
+    // screen), nothing is blank, and the Allan plot's labels never overlap. (1024 px wide is not
+    // reached yet: the Overview's and the Allan page's top rows need 1224 and 1085 px.)
+    const auto more = imuwb::test::scratch_dir("ui_screenshots_variants");
+    auto* dark = w.findChild<QAction*>(QStringLiteral("actionDarkTheme"));
+    ASSERT_NE(dark, nullptr);
+    for (const QSize size : {QSize(1280, 720), QSize(1600, 1000)}) {
+        for (const bool night : {false, true}) {
+            dark->setChecked(night);
+            w.resize(size);
+            for (const auto& v : views) {
+                w.tabs()->setCurrentWidget(v.page);
+                QTest::qWait(150);
+                const QImage img = w.grab().toImage();
+                const std::string name = std::to_string(size.width()) + "x" +
+                                         std::to_string(size.height()) +
+                                         (night ? "-dark-" : "-light-") + v.name;
+                ASSERT_TRUE(img.save(QString::fromStdString((more / name).string())));
+                EXPECT_EQ(img.size(), size) << name;
+                EXPECT_GT(colours(img), 20) << name << " looks blank";
+                if (v.page == w.allan()) {
+                    const auto& rects = w.allan()->plot()->labelRects();
+                    EXPECT_FALSE(rects.empty()) << name;
+                    for (std::size_t i = 0; i < rects.size(); ++i)
+                        for (std::size_t k = i + 1; k < rects.size(); ++k)
+                            EXPECT_FALSE(rects[i].intersects(rects[k]))
+                                << name << ": labels " << i << " and " << k << " overlap";
+                }
+            }
+        }
+    }
+    dark->setChecked(false);
+    w.resize(1600, 1000);
     // The Calibration page on a tumble of a unit with a known hard and soft iron (simulated).
     const auto tumble = imuwb::test::scratch_dir("ui_screenshots_tumble") / "tumble.imuwb";
     ASSERT_EQ(imuwb::test::imuwb_run({"simulate", "--duration", "30", "--rate", "100", "--noise",

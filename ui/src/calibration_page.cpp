@@ -148,6 +148,8 @@ CalibrationPage::CalibrationPage(SessionDocument* doc, std::function<link::Link*
     setObjectName(QStringLiteral("calibration"));
     kind_ = new QComboBox;
     kind_->setObjectName(QStringLiteral("calibrationKind"));
+    kind_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    kind_->setMinimumContentsLength(18);
     kind_->addItem(tr("Magnetometer, 3-D (rotations in every direction)"));
     kind_->addItem(tr("Magnetometer, planar (driving in circles)"));
     kind_->addItem(tr("Bias against temperature (static warm-up)"));
@@ -177,6 +179,7 @@ CalibrationPage::CalibrationPage(SessionDocument* doc, std::function<link::Link*
     text_ = new QPlainTextEdit;
     text_->setReadOnly(true);
     text_->setObjectName(QStringLiteral("calibrationText"));
+    text_->setMinimumHeight(60);  // the window stays usable at 1280x720
     text_->setPlaceholderText(
         tr("Open a recording in which the unit turned (or warmed up), choose what to fit and press "
            "Fit."));
@@ -186,7 +189,7 @@ CalibrationPage::CalibrationPage(SessionDocument* doc, std::function<link::Link*
     for (int i = 0; i < 3; ++i) {
         auto* v = new PlotView;
         v->setHorizontalOnly(false);
-        v->setMinimumSize(220, 220);
+        v->setMinimumSize(160, 140);
         mag_plots_.push_back(v);
         mag_grid->addWidget(v);
     }

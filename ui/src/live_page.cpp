@@ -45,8 +45,18 @@ LivePage::LivePage(bool enable_link, QWidget* parent) : QWidget(parent) {
     auto* split = new QSplitter(Qt::Horizontal);
     split->setObjectName(QStringLiteral("liveSplitter"));
     split->addWidget(scroll);
-    split->addWidget(dash_);
+    // The dashboard scrolls below its plots' minimum height instead of holding the window taller
+    // than the screen (usable at 1280x720 and 1024x700).
+    auto* dash_scroll = new QScrollArea;
+    dash_scroll->setWidgetResizable(true);
+    dash_scroll->setFrameShape(QFrame::NoFrame);
+    dash_scroll->setWidget(dash_);
+    dash_scroll->setObjectName(QStringLiteral("liveDashboardScroll"));
+    split->addWidget(dash_scroll);
     split->setStretchFactor(1, 1);
+    // A scroll area's size hint is small: the dashboard would start squeezed.
+    dash_scroll->setMinimumWidth(420);
+    split->setSizes({340, 1200});
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(split);

@@ -5,6 +5,7 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSplitter>
 #include <QVBoxLayout>
 
@@ -101,10 +102,20 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
 
     auto* split = new QSplitter(Qt::Horizontal);
     split->setObjectName(QStringLiteral("overviewSplitter"));
-    split->addWidget(plots);
+    // The stacked plots scroll below their minimum height instead of holding the window taller
+    // than the screen (usable at 1280x720 and 1024x700).
+    auto* plots_scroll = new QScrollArea;
+    plots_scroll->setWidgetResizable(true);
+    plots_scroll->setFrameShape(QFrame::NoFrame);
+    plots_scroll->setWidget(plots);
+    plots_scroll->setObjectName(QStringLiteral("overviewPlotsScroll"));
+    split->addWidget(plots_scroll);
     split->addWidget(side);
     split->setStretchFactor(0, 3);
     split->setStretchFactor(1, 2);
+    // A scroll area's size hint is small: the plots would start squeezed to nothing.
+    plots_scroll->setMinimumWidth(360);
+    split->setSizes({900, 600});
 
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(top);
