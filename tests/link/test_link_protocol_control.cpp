@@ -238,19 +238,31 @@ TEST(LinkProtocolControl, DroppedLinesWithoutACounterAreCountedFromTheArrivalFlo
     ASSERT_GT(missing, 0u) << "the drop fault dropped nothing: no test";
     session::LoadReport rep;
     const double rate = session::check_time_base(t, 0.0, rep, nullptr);
-#if defined(IMUWB_UNDER_TSAN) || defined(IMUWB_UNDER_ASAN)
-    // A sanitizer slows the link's reader several times over: the host falls behind for longer
-    // than the floor's window (a backlog of 64 lines), which lifts the floor like a lost line.
-    // Seen once in CI under TSan: 40 of 40 runs, 42 lines for 41. Exact in the release build.
-    constexpr std::uint64_t kBacklogSlack = 2;
-    EXPECT_LE(rep.gaps, runs + kBacklogSlack);
-    EXPECT_GE(rep.gaps + kBacklogSlack, runs);
-    EXPECT_LE(rep.missing_samples, missing + kBacklogSlack);
-    EXPECT_GE(rep.missing_samples + kBacklogSlack, missing);
-#else
-    EXPECT_EQ(rep.gaps, runs);
-    EXPECT_EQ(rep.missing_samples, missing);
-#endif
+    // How far the host fell behind the unit: each line's delay over the least delay, from the
+    // sensor's own count (the truth). Behind by more than the floor's window (64 lines, 320 ms)
+    // the backlog lifts the floor like a lost line: a sanitizer's slowed reader did it (TSan in
+    // CI: 42 lines for 41), and so did a machine running a build beside the tests (41 for 40,
+    // 23 runs for 39). Exact when the host kept up; within 2 when it did not, and then said.
+    double least = 1e300, most = -1e300;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double delay = (t[i] - t[0]) - (c[i] - c[0]) / 200.0;
+        least = std::min(least, delay);
+        most = std::max(most, delay);
+    }
+    constexpr double kWindowS = 64 / 200.0;
+    const bool kept_up = most - least < kWindowS;
+    if (kept_up) {
+        EXPECT_EQ(rep.gaps, runs);
+        EXPECT_EQ(rep.missing_samples, missing);
+    } else {
+        constexpr std::uint64_t kBacklogSlack = 2;
+        std::cout << "  the host fell " << (most - least) * 1e3
+                  << " ms behind the unit (more than the floor's 320 ms window)\n";
+        EXPECT_LE(rep.gaps, runs + kBacklogSlack);
+        EXPECT_GE(rep.gaps + kBacklogSlack, runs);
+        EXPECT_LE(rep.missing_samples, missing + kBacklogSlack);
+        EXPECT_GE(rep.missing_samples + kBacklogSlack, missing);
+    }
     EXPECT_EQ(rep.duplicates, 0u);
     EXPECT_NEAR(rate, 200.0, 0.5);
     std::cout << "  receive pauses > 1.5 periods: " << pauses << "; lost runs " << runs << " ("
