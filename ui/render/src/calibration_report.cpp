@@ -343,18 +343,4 @@ Document compose_imu_report(const calib::ImuCalibration& c, const QString& sourc
     return doc;
 }
 
-RenderResult write_document(const Document& doc, const std::filesystem::path& out,
-                            const ProgressFn& progress) {
-    ReportFormat f{};
-    if (!format_from_path(out, f)) {
-        RenderResult r;
-        r.status = Status::Error;
-        r.message = out.string() + ": the report must end in .pdf or .html";
-        return r;
-    }
-    const QString path = QString::fromStdString(out.string());
-    return f == ReportFormat::Pdf ? write_pdf(doc, path, progress)
-                                  : write_html(doc, path, progress);
-}
-
 }  // namespace imuwb::render

@@ -18,6 +18,7 @@
 #include "imuwb/calib/magnetometer.hpp"
 #include "imuwb/calib/temperature.hpp"
 #include "imuwb/render/document.hpp"
+#include "imuwb/render/report.hpp"  // write_document
 
 namespace imuwb::render {
 
@@ -31,9 +32,5 @@ void append_temperature_section(Document& doc, const calib::TemperatureCalibrati
 
 Document compose_imu_report(const calib::ImuCalibration& c, const QString& source);
 void append_imu_section(Document& doc, const calib::ImuCalibration& c);
-
-// PDF or HTML by the extension of `out` (Status::Error naming the file otherwise).
-RenderResult write_document(const Document& doc, const std::filesystem::path& out,
-                            const ProgressFn& progress = {});
 
 }  // namespace imuwb::render

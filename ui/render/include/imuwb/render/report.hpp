@@ -41,6 +41,11 @@ enum class ReportFormat { Pdf, Html };
 // By extension (.pdf, .html/.htm); false when it is neither.
 bool format_from_path(const std::filesystem::path& path, ReportFormat& out);
 
+// Any document as PDF or HTML by the extension of `out` (Status::Error naming the file when it
+// is neither).
+RenderResult write_document(const Document& doc, const std::filesystem::path& out,
+                            const ProgressFn& progress = {});
+
 // Composes and writes the report; the format comes from the extension.
 RenderResult write_report(const session::Session& session, const pipeline::AnalysisReport& report,
                           const std::filesystem::path& out, const ReportOptions& options = {},
