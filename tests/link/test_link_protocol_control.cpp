@@ -253,8 +253,8 @@ TEST(LinkProtocolControl, DroppedLinesWithoutACounterAreCountedFromTheArrivalFlo
     constexpr double kWindowS = 64 / 200.0;
 #if defined(IMUWB_UNDER_TSAN) || defined(IMUWB_UNDER_ASAN)
     // Under a sanitizer the floor has missed by one even with the host within the window (CI,
-    // TSan: 38 runs for 39, 41 lines for 40, 250 ms behind): the slowed reader's timing is not
-    // what the floor was built for. Within 2 there, always.
+    // TSan: 38 runs for 39, 41 lines for 40, less than 320 ms behind): the slowed reader's timing
+    // is not what the floor was built for. Within 2 there, always.
     const bool kept_up = false;
 #else
     const bool kept_up = most - least < kWindowS;
