@@ -265,7 +265,7 @@ TEST(LinkProtocolControl, DroppedLinesWithoutACounterAreCountedFromTheArrivalFlo
     } else {
         constexpr std::uint64_t kBacklogSlack = 2;
         std::cout << "  the host fell " << (most - least) * 1e3
-                  << " ms behind the unit (more than the floor's 320 ms window)\n";
+                  << " ms behind the unit (the floor's window: " << kWindowS * 1e3 << " ms)\n";
         EXPECT_LE(rep.gaps, runs + kBacklogSlack);
         EXPECT_GE(rep.gaps + kBacklogSlack, runs);
         EXPECT_LE(rep.missing_samples, missing + kBacklogSlack);
