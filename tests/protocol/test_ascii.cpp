@@ -1,13 +1,16 @@
 // ASCII async messages: numbers, every message type, S/T fields, errors, real lines.
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "imuwb/protocol/ascii.hpp"
 #include "imuwb/protocol/checksum.hpp"
+#include "imuwb/protocol/line.hpp"
 #include "imuwb/protocol/number.hpp"
 #include "test_data.hpp"
 
@@ -439,4 +442,149 @@ TEST(ProtocolAscii, RegressionEmptyFieldTextNullPointerToMemchr) {
     EXPECT_FALSE(p::parse_ascii_fields(p::MessageKind::YMR, std::string_view(), s, &err));
     EXPECT_NE(err.find("expected 12 data fields"), std::string::npos) << err;
     EXPECT_FALSE(p::parse_ascii_fields(p::MessageKind::GYR, std::string_view(), s, &err));
+}
+
+// ---- ascii_sample_ok: the verdict without the values -------------------------------------
+
+namespace {
+
+// ascii_sample_ok must say what parse_ascii_sample says, error message included.
+void expect_same_verdict(const std::string& line) {
+    p::Sample a, b;
+    std::string ea = "untouched", eb = "untouched";
+    const bool parsed = p::parse_ascii_sample(line, a, &ea);
+    const bool ok = p::ascii_sample_ok(line, p::check_line(line), b, &eb);
+    EXPECT_EQ(ok, parsed) << line;
+    EXPECT_EQ(eb, ea) << line;
+}
+
+}  // namespace
+
+TEST(ProtocolAscii, SampleOkGivesTheParsersVerdictAndMessage) {
+    const std::string ymr =
+        "VNYMR,+100.949,-007.330,+000.715,-00.0049,-00.2449,+00.5397,-01.258,-00.100,-09.701,"
+        "-00.000018,+00.001122,-00.000551";
+    const std::vector<std::string> bodies = {
+        ymr,
+        ymr + ",S0000",
+        ymr + ",T123",
+        ymr + ",S00A0,T42",
+        ymr + ",T42,S00A0",
+        ymr + ",S0000,S0001",
+        ymr + ",T1,T2",
+        ymr + ",S0000,T1,T2",
+        ymr + ",S00G0",
+        ymr + ",S000",
+        ymr + ",T",
+        ymr + ",T-1",
+        ymr + ",T+1",
+        ymr + ",X1",
+        ymr + ",",
+        ymr + ",+1.0",
+        "VNYMR,100.949,7.330,0.715,0.0049,0.2449,0.5397,1.258,0.100,9.701,0.000018,0.001122,0.5",
+        "VNYMR,+0000000000000000000100.949,-007.330,+000.715,-00.0049,-00.2449,+00.5397,-01.258,"
+        "-00.100,-09.701,-00.000018,+00.001122,-00.000551",
+        "VNYMR,+1.00000000000000000000001,-1e5,+2E-3,-3.5e+02,1e23,1e-30,1e400,-1e-400,.5,+.5,-5.,"
+        "0",
+        "VNYMR,+100.949,-007.330,+000.715,-00.0049,,+00.5397,-01.258,-00.100,-09.701,-00.000018,"
+        "+00.001122,-00.000551",
+        "VNYMR,+100.949,-007.330,+000.715,-00.0049,nan,+00.5397,-01.258,-00.100,-09.701,"
+        "-00.000018,+00.001122,-00.000551",
+        "VNYMR,+100.949,-007.330,+000.715,-00.0049,+inf,+00.5397,-01.258,-00.100,-09.701,"
+        "-00.000018,+00.001122,-00.000551",
+        "VNYMR,+100.949,-007.330,+000.715,-00.0049,+-1,+00.5397,-01.258,-00.100,-09.701,"
+        "-00.000018,+00.001122,-00.000551",
+        "VNYMR,+100.949,-007.330,+000.715,-00.0049,1.2.3,+00.5397,-01.258,-00.100,-09.701,"
+        "-00.000018,+00.001122,-00.000551",
+        "VNYMR,+100.949,-007.330,+000.715",
+        "VNYMR",
+        "VNYMR,",
+        "VNGYR,+0.002112,-0.000362,-0.000876",
+        "VNGYR,+0.002112,-0.000362,-0.000876,+1.0",
+        "VNQTN,+0.1,-0.2,+0.3,+0.9",
+        "VNQMR,+0.1,-0.2,+0.3,+0.9,+1,+2,+3,+4,+5,+6,+7,+8,+9",
+        "VNIMU,+1,+2,+3,+4,+5,+6,+7,+8,+9,+25.5,+101.3",
+        "VNDTV,+0.005,+1,+2,+3,+4,+5,+6",
+        "VNRRG,27,+1,+2,+3,+4,+5,+6,+7,+8,+9,+10,+11,+12",
+        "VNERR,03",
+        "VNDMR,+1,+2,+3",
+    };
+    for (const auto& body : bodies) {
+        expect_same_verdict(line_xor(body));
+        expect_same_verdict(line_crc(body));
+        expect_same_verdict("$" + body + "*XX");
+        expect_same_verdict(line_xor(body) + "\r\n");
+        // A wrong checksum, and a corrupted byte the checksum catches.
+        std::string bad = line_xor(body);
+        bad[bad.size() - 1] = bad[bad.size() - 1] == '0' ? '1' : '0';
+        expect_same_verdict(bad);
+        std::string flipped = line_xor(body);
+        flipped[flipped.size() / 2] = flipped[flipped.size() / 2] == '1' ? '2' : '1';
+        expect_same_verdict(flipped);
+    }
+    for (const std::string raw : {"", "$", "VNYMR,+1,+2,+3*00", "$VNYMR,+1*", "$VNYMR,+1*GG",
+                                  "$VNYMR,+1*123", "$VNRRG,06,0*69", "$VNRRG,07,40*4C"})
+        expect_same_verdict(raw);
+}
+
+// check_line reads the body sixteen and eight bytes at a time: every byte value at every offset
+// (through both block sizes and the tail) is judged as one byte at a time would, and the XOR is
+// the bytewise one.
+TEST(ProtocolLine, EveryByteAtEveryOffsetOfTheBody) {
+    const std::string base = "VNYMR,+041.995,-001.195,+000.797,+00.1648,-00.1202";
+    for (int b = 0; b < 256; ++b) {
+        for (std::size_t at = 6; at < base.size(); ++at) {
+            std::string body = base;
+            body[at] = static_cast<char>(b);
+            unsigned x = 0;
+            for (unsigned char c : body)
+                x ^= c;
+            char hex[4];
+            std::snprintf(hex, sizeof hex, "%02X", x);
+            const std::string line = "$" + body + "*" + hex;
+            const p::LineCheck c = p::check_line(line);
+            const bool printable = b >= 0x20 && b <= 0x7E && b != '$' && b != '*';
+            if (printable) {
+                EXPECT_EQ(c.status, p::LineStatus::Ok) << "byte " << b << " at " << at;
+                EXPECT_EQ(c.computed, x);
+            } else {
+                EXPECT_EQ(c.status, p::LineStatus::Malformed) << "byte " << b << " at " << at;
+            }
+        }
+    }
+}
+
+// A sample reused after a failed parse is exactly a fresh Sample (every member reset).
+TEST(ProtocolAscii, FailedParseLeavesAFreshSample) {
+    p::Sample s;
+    s.kind = p::MessageKind::IMU;
+    s.fields = 0xFFFFFFFFu;
+    s.ypr_rad = Eigen::Vector3d(1, 2, 3);
+    s.quat = Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5);
+    s.mag_T = s.accel = s.gyro = s.lin_accel = s.delta_theta = s.delta_vel =
+        Eigen::Vector3d(4, 5, 6);
+    s.dt = s.temperature_C = s.pressure_Pa = 7;
+    s.status = 8;
+    s.count = 9;
+    s.time_startup_ns = 10;
+    s.raw = "old";
+    EXPECT_FALSE(p::parse_ascii_sample("garbage", s));
+    const p::Sample fresh;
+    EXPECT_EQ(s.kind, fresh.kind);
+    EXPECT_EQ(s.fields, fresh.fields);
+    EXPECT_EQ(s.ypr_rad, fresh.ypr_rad);
+    EXPECT_EQ(s.quat.coeffs(), fresh.quat.coeffs());
+    EXPECT_EQ(s.mag_T, fresh.mag_T);
+    EXPECT_EQ(s.accel, fresh.accel);
+    EXPECT_EQ(s.gyro, fresh.gyro);
+    EXPECT_EQ(s.lin_accel, fresh.lin_accel);
+    EXPECT_EQ(s.delta_theta, fresh.delta_theta);
+    EXPECT_EQ(s.delta_vel, fresh.delta_vel);
+    EXPECT_EQ(s.dt, fresh.dt);
+    EXPECT_EQ(s.temperature_C, fresh.temperature_C);
+    EXPECT_EQ(s.pressure_Pa, fresh.pressure_Pa);
+    EXPECT_EQ(s.status, fresh.status);
+    EXPECT_EQ(s.count, fresh.count);
+    EXPECT_EQ(s.time_startup_ns, fresh.time_startup_ns);
+    EXPECT_TRUE(s.raw.empty());
 }

@@ -1,10 +1,12 @@
 // number.hpp: locale-independent conversion of the device's number spellings.
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -162,5 +164,219 @@ TEST(ProtocolNumber, ExponentsMatchFromChars) {
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.*e", static_cast<int>(rng() % 17), x);
         check(buf);
+    }
+}
+
+// ---- scan_decimal's digit runs (eight digits at a time) against one digit at a time -------
+
+namespace {
+
+// scan_decimal as it was written before the digit runs took eight bytes at a time: one digit
+// per step everywhere (the reference the word-at-a-time runs must agree with, pointer and bits).
+const char* reference_scan_decimal(const char* p, const char* end, double& out) {
+    bool negative = false;
+    if (p != end && (*p == '+' || *p == '-')) {
+        negative = *p == '-';
+        ++p;
+    }
+    auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+    std::uint64_t mantissa = 0;
+    const char* const int_begin = p;
+    while (p != end && is_digit(*p))
+        mantissa = mantissa * 10 + static_cast<std::uint64_t>(*p++ - '0');
+    const auto int_digits = p - int_begin;
+    std::ptrdiff_t frac = 0;
+    if (p != end && *p == '.') {
+        const char* const frac_begin = ++p;
+        while (p != end && is_digit(*p))
+            mantissa = mantissa * 10 + static_cast<std::uint64_t>(*p++ - '0');
+        frac = p - frac_begin;
+    }
+    const auto digits = int_digits + frac;
+    std::ptrdiff_t exp10 = -frac;
+    if (p != end && (*p == 'e' || *p == 'E') && digits > 0) {
+        ++p;
+        bool exp_negative = false;
+        if (p != end && (*p == '+' || *p == '-')) exp_negative = *p++ == '-';
+        const char* const exp_begin = p;
+        std::ptrdiff_t e = 0;
+        while (p != end && is_digit(*p) && p - exp_begin < 4)
+            e = e * 10 + (*p++ - '0');
+        if (p == exp_begin) return nullptr;
+        exp10 += exp_negative ? -e : e;
+    }
+    if (digits == 0 || digits > 19) return nullptr;
+    if (exp10 < -22 || exp10 > 22 || mantissa > (std::uint64_t{1} << 53)) return nullptr;
+    const double m = static_cast<double>(mantissa);
+    const double v = exp10 < 0 ? m / p::kExactPow10[static_cast<std::size_t>(-exp10)]
+                               : m * p::kExactPow10[static_cast<std::size_t>(exp10)];
+    out = negative ? -v : v;
+    return p;
+}
+
+// The text at every end position (so that the eight-byte runs meet the end at every offset):
+// scan_decimal and the reference stop at the same place with the same bits, and where it takes
+// the whole text, std::from_chars agrees.
+// Also check_decimal, scan_plain_decimal, and the text padded with NULs. (The 16-byte window path
+// needs 25 readable bytes: the callers pass texts with a long tail, so both paths are taken.)
+void expect_same_scan(const std::string& s) {
+    for (std::size_t len = 0; len <= s.size(); ++len) {
+        const char* b = s.data();
+        const char* e = b + len;
+        double mine = 12345.0, ref = 12345.0, plain = 12345.0;
+        const char* pm = p::scan_decimal(b, e, mine);
+        const char* pr = reference_scan_decimal(b, e, ref);
+        ASSERT_EQ(pm, pr) << "'" << s.substr(0, len) << "'";
+        const char* pp = p::scan_plain_decimal(b, e, plain);
+        ASSERT_EQ(p::check_decimal(b, e), pm) << "'" << s.substr(0, len) << "'";
+        ASSERT_EQ(pp != nullptr, pm != nullptr && (pm == e || *pm == ','));
+        // The text cut at len and padded with NULs (as the message parsers pad their fields):
+        // the same stop and value when reading past the cut.
+        std::string padded = s.substr(0, len) + std::string(32, '\0');
+        double pv = 12345.0;
+        const char* ps = p::scan_decimal(padded.data(), padded.data() + padded.size(), pv);
+        ASSERT_EQ(ps ? ps - padded.data() : -1, pm ? pm - b : -1) << "'" << s.substr(0, len) << "'";
+        if (pm) {
+            ASSERT_EQ(std::memcmp(&pv, &mine, sizeof pv), 0);
+        }
+        if (!pm) continue;
+        ASSERT_EQ(std::memcmp(&mine, &ref, sizeof mine), 0) << "'" << s.substr(0, len) << "'";
+        // The correctly rounded double of the text it took.
+        std::string u(b, pm);
+        const bool neg = !u.empty() && u[0] == '-';
+        if (!u.empty() && (u[0] == '-' || u[0] == '+')) u.erase(0, 1);
+        double fc = 0;
+        const auto r = std::from_chars(u.data(), u.data() + u.size(), fc);
+        ASSERT_EQ(r.ptr, u.data() + u.size()) << u;
+        if (neg) fc = -fc;
+        ASSERT_EQ(std::memcmp(&mine, &fc, sizeof mine), 0) << "'" << s.substr(0, len) << "'";
+    }
+}
+
+}  // namespace
+
+TEST(ProtocolNumber, NonDigitBytesIsExactForEveryByteAtEveryPosition) {
+    for (int b = 0; b < 256; ++b) {
+        for (int at = 0; at < 8; ++at) {
+            char buf[8];
+            std::memset(buf, '7', sizeof buf);
+            buf[at] = static_cast<char>(b);
+            std::uint64_t w;
+            std::memcpy(&w, buf, 8);
+            const std::uint64_t m = p::detail::non_digit_bytes(w);
+            for (int k = 0; k < 8; ++k) {
+                const auto c = static_cast<unsigned char>(buf[k]);
+                const bool digit = c >= '0' && c <= '9';
+                const bool flagged = ((m >> (8 * k + 7)) & 1) != 0;
+                ASSERT_EQ(flagged, !digit) << "byte " << b << " at " << at << ", lane " << k;
+                ASSERT_EQ((m >> (8 * k)) & 0x7F, 0u);
+            }
+        }
+    }
+}
+
+TEST(ProtocolNumber, DigitRunsMatchOneDigitAtATime) {
+    // Signs, leading zeros, runs of 0..20 digits on each side of the point (through the eight-
+    // byte boundaries), what may follow a number, exponents, and malformed spellings.
+    const std::vector<std::string> cases = {
+        "+041.995,-001.195",
+        "-00.000388*64",
+        "+00.1648,",
+        "0",
+        "-0",
+        "+0.0",
+        "00000000",
+        "000000000",
+        "0000000000000000000000001",
+        "12345678",
+        "123456789",
+        "1234567812345678",
+        "12345678901234567890",
+        "1234567890123456789",
+        "9007199254740992",
+        "9007199254740993",
+        "18446744073709551615",
+        "18446744073709551616",
+        "99999999999999999999999",
+        ".5",
+        "+.5",
+        "-.",
+        ".",
+        "+",
+        "-",
+        "",
+        "5.",
+        "1.e5",
+        "12345678.12345678",
+        "0.1234567890123456789",
+        "0.12345678901234567890",
+        "00000000.00000001",
+        "1e22",
+        "1e23",
+        "1e-22",
+        "1.5e-23",
+        "1E+0022",
+        "1e00001",
+        "1e",
+        "1e+",
+        "e5",
+        "+-1",
+        "--1",
+        "1..2",
+        "1.2.3",
+        "12a45678",
+        "1234567/",
+        "1234567:",
+        "12 345",
+        "1,2",
+        "123\x80"
+        "5678",
+        "123\xB0"
+        "5678",
+        "123\xF9"
+        "5678",
+        std::string("1234\0"
+                    "5678",
+                    9),
+        "nan",
+        "inf",
+        "0x10",
+        "+00.000000000000000001",
+        "-99999999.9999999999",
+        "4503599627370496.5",
+    };
+    const std::string after = ",-1.0,+22.125,+041.995,-001.195,+000.797";
+    for (const auto& c : cases) {
+        expect_same_scan(std::string(c) + after);
+        expect_same_scan(std::string(c) + "*64" + after);
+        expect_same_scan(std::string(c));
+    }
+    std::mt19937_64 rng(4242);
+    const std::string alphabet = "0123456789.+-eE,*/:\x7F ";
+    for (int i = 0; i < 30000; ++i) {
+        std::string s;
+        if (rng() % 3 == 0) s.push_back(rng() % 2 ? '-' : '+');
+        const int int_digits = static_cast<int>(rng() % 21);
+        for (int k = 0; k < int_digits; ++k)
+            s.push_back(static_cast<char>('0' + (rng() % 3 == 0 ? 0 : rng() % 10)));
+        if (rng() % 4) {
+            s.push_back('.');
+            const int frac_digits = static_cast<int>(rng() % 21);
+            for (int k = 0; k < frac_digits; ++k)
+                s.push_back(static_cast<char>('0' + rng() % 10));
+        }
+        if (rng() % 5 == 0) {
+            s.push_back(rng() % 2 ? 'e' : 'E');
+            if (rng() % 2) s.push_back(rng() % 2 ? '-' : '+');
+            const int ed = static_cast<int>(rng() % 6);
+            for (int k = 0; k < ed; ++k)
+                s.push_back(static_cast<char>('0' + rng() % 10));
+        }
+        // Random trailing bytes, or a random byte replaced anywhere (malformed numbers).
+        const int tail = static_cast<int>(rng() % 10);
+        for (int k = 0; k < tail; ++k)
+            s.push_back(alphabet[rng() % alphabet.size()]);
+        if (!s.empty() && rng() % 6 == 0) s[rng() % s.size()] = static_cast<char>(rng() % 256);
+        expect_same_scan(s + after);
     }
 }

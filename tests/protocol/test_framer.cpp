@@ -78,6 +78,36 @@ struct Framed {
     FramerCounters counters;
 };
 
+// Fed in pieces of the given sizes (the rest at once after them).
+Framed frame_split(const std::string& s, const std::vector<std::size_t>& pieces) {
+    Framed r;
+    StreamFramer f([&](const Frame& fr) {
+        r.frames.push_back(
+            {fr.kind, fr.status, fr.offset, fr.size, std::string(fr.text()), fr.first, fr.last});
+    });
+    std::size_t at = 0;
+    for (std::size_t n : pieces) {
+        n = std::min(n, s.size() - at);
+        f.feed(std::string_view(s).substr(at, n));
+        at += n;
+    }
+    f.feed(std::string_view(s).substr(at));
+    f.finish();
+    r.counters = f.counters();
+    return r;
+}
+
+void expect_same(const Framed& a, const Framed& b, const std::string& what) {
+    ASSERT_EQ(a.frames.size(), b.frames.size()) << what;
+    for (std::size_t i = 0; i < a.frames.size(); ++i) {
+        const Rec &x = a.frames[i], &y = b.frames[i];
+        ASSERT_TRUE(x.kind == y.kind && x.status == y.status && x.offset == y.offset &&
+                    x.size == y.size && x.text == y.text && x.first == y.first && x.last == y.last)
+            << what << ", frame " << i;
+    }
+    ASSERT_TRUE(a.counters == b.counters) << what;
+}
+
 Framed frame_all(const std::string& s) {
     Framed r;
     StreamFramer f([&](const Frame& fr) {
@@ -437,6 +467,49 @@ TEST(Framer, ResetForgetsEverything) {
     f.finish();
     EXPECT_EQ(f.counters().good_lines, 1u);
     EXPECT_EQ(f.counters().total_bytes, kYmr.size() + 1);
+}
+
+// The line scan takes eight bytes at a time: every byte value at every offset of a line ends it
+// exactly where a byte-at-a-time scan would, however the line is split across feeds (a session
+// file's records feed each line, then its "\r\n"; a serial port splits anywhere).
+TEST(Framer, EveryByteAtEveryOffsetEndsALineWhereItShould) {
+    for (int b = 0; b < 256; ++b) {
+        for (std::size_t at = 1; at < 26; ++at) {
+            std::string line = kYmr;
+            line[at] = static_cast<char>(b);
+            const std::string s = line + "\r\n" + kYmr + "\r\n";
+            const Framed whole = frame_all(s);
+            ASSERT_FALSE(whole.frames.empty());
+            const bool plain = b >= 0x20 && b <= 0x7E && b != '$';
+            if (plain)
+                EXPECT_EQ(whole.frames[0].text, line) << "byte " << b << " at " << at;
+            else
+                EXPECT_EQ(whole.frames[0].text, line.substr(0, at)) << "byte " << b << " at " << at;
+            EXPECT_TRUE(whole.counters.balanced());
+            const std::string what = "byte " + std::to_string(b) + " at " + std::to_string(at);
+            expect_same(frame_split(s, {line.size(), 2}), whole, what + ", line then CR LF");
+            expect_same(frame_split(s, {at, 1, 7}), whole, what + ", split around it");
+            if (at % 5 == 0)
+                expect_same(frame_split(s, std::vector<std::size_t>(s.size(), 1)), whole,
+                            what + ", one byte at a time");
+        }
+    }
+}
+
+// The 320-byte limit when a line is scanned in several feeds: split at every offset.
+TEST(Framer, LengthLimitHoldsAcrossEverySplit) {
+    std::string body = "VNRRG,01,";
+    body += std::string(316 - body.size(), 'A');
+    const std::string s =
+        ref_xor_line(body) + "\r\n" + ref_xor_line(body + "B") + "\r\n" + kYmr + "\r\n";
+    const Framed whole = frame_all(s);
+    ASSERT_EQ(whole.frames.size(), 3u);
+    ASSERT_EQ(whole.frames[1].status, FrameStatus::Oversized);
+    for (std::size_t k = 0; k <= s.size(); ++k) {
+        expect_same(frame_split(s, {k}), whole, "split at " + std::to_string(k));
+        expect_same(frame_split(s, {k, 3, 9}), whole, "split at " + std::to_string(k) + "+3+9");
+    }
+    expect_same(frame_split(s, std::vector<std::size_t>(s.size(), 1)), whole, "bytewise");
 }
 
 }  // namespace

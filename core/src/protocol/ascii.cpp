@@ -123,18 +123,49 @@ const Layout* find_layout(MessageKind kind) noexcept {
 
 const Layout* find_layout(std::string_view code) noexcept {
     if (code.size() != 3) return nullptr;
+    // Three bytes compared in place (once or twice per line: no library call for them).
     for (const Layout& l : kLayouts)
-        if (std::memcmp(l.code, code.data(), 3) == 0) return &l;
+        if (l.code[0] == code[0] && l.code[1] == code[1] && l.code[2] == code[2]) return &l;
     return nullptr;
 }
 
 constexpr std::size_t kMaxTokens = 16;  // 13 data fields (QMR) + S + T, plus one to detect excess
 
-// Resets every member except `raw`, whose capacity is kept.
+// Sample's members as they are laid out: a member added to Sample changes its size and stops
+// the build here until reset_keep_raw resets it too.
+struct SampleLayout {
+    MessageKind kind;
+    std::uint32_t fields;
+    Eigen::Vector3d ypr_rad;
+    Eigen::Quaterniond quat;
+    Eigen::Vector3d mag_T, accel, gyro, lin_accel, delta_theta, delta_vel;
+    double dt, temperature_C, pressure_Pa;
+    std::uint16_t status;
+    std::uint64_t count, time_startup_ns;
+    std::string raw;
+};
+static_assert(sizeof(Sample) == sizeof(SampleLayout),
+              "Sample has a new member: reset it in reset_keep_raw");
+
+// Resets every member except `raw`, whose capacity is kept (emptied): as `out = Sample{}`, member
+// by member (once per parsed line, so without building and moving a whole Sample).
 void reset_keep_raw(Sample& out) {
-    std::string raw = std::move(out.raw);
-    out = Sample{};
-    out.raw = std::move(raw);
+    out.kind = MessageKind::Unknown;
+    out.fields = 0;
+    out.ypr_rad.setZero();
+    out.quat.setIdentity();
+    out.mag_T.setZero();
+    out.accel.setZero();
+    out.gyro.setZero();
+    out.lin_accel.setZero();
+    out.delta_theta.setZero();
+    out.delta_vel.setZero();
+    out.dt = 0.0;
+    out.temperature_C = 0.0;
+    out.pressure_Pa = 0.0;
+    out.status = 0;
+    out.count = 0;
+    out.time_startup_ns = 0;
     out.raw.clear();
 }
 
@@ -316,11 +347,47 @@ bool parse_fields_checked(const Layout& layout, std::string_view text, Sample& o
     return true;
 }
 
+// The fields text copied with 32 NUL bytes after it, so that scan_decimal can read whole
+// words past the last number (its 16-byte window wants 25 readable bytes). A NUL stops every
+// part of a number as the end of the text does, so scanning [p, padded) stops where scanning
+// [p, end) would, with the same value; a number of the text ends at `end` or at a ','.
+// Longer texts (register replies of any length) are used in place, without padding.
+struct PaddedFields {
+    explicit PaddedFields(std::string_view text) noexcept {
+        if (text.size() <= kMaxLineLength) {
+            std::memcpy(buf.data(), text.data(), text.size());
+            std::memset(buf.data() + text.size(), 0, kPad);
+            begin = buf.data();
+            end = begin + text.size();
+            padded = end + kPad;
+        } else {
+            begin = text.data();
+            end = begin + text.size();
+            padded = end;
+        }
+    }
+    static constexpr std::size_t kPad = 32;
+    std::array<char, kMaxLineLength + kPad> buf;
+    const char* begin;
+    const char* end;
+    const char* padded;
+};
+
+// scan_plain_decimal(p, f.end, out), reading up to f.padded.
+const char* plain_decimal(const char* p, const PaddedFields& f, double& out) noexcept {
+    double v = 0.0;
+    const char* stop = scan_decimal(p, f.padded, v);
+    if (!stop || (stop != f.end && *stop != ',')) return nullptr;
+    out = v;
+    return stop;
+}
+
 // The fast path for well-formed lines: one pass, plain decimals, no tokenising. Returns false
 // on anything unusual (the caller then resets and runs parse_fields_checked for the verdict).
 bool parse_fields_fast(const Layout& layout, std::string_view text, Sample& out) {
-    const char* p = text.data();
-    const char* const end = p + text.size();
+    const PaddedFields f(text);
+    const char* p = f.begin;
+    const char* const end = f.end;
     bool first = true;
     for (std::size_t si = 0; si < layout.nslots; ++si) {
         const Slot s = layout.slots[si];
@@ -331,7 +398,7 @@ bool parse_fields_fast(const Layout& layout, std::string_view text, Sample& out)
                 ++p;
             }
             first = false;
-            p = scan_plain_decimal(p, end, v[j]);
+            p = plain_decimal(p, f, v[j]);
             if (!p) return false;
         }
         store(s, v, out);
@@ -347,6 +414,36 @@ bool parse_fields_fast(const Layout& layout, std::string_view text, Sample& out)
         p = stop;
     }
     finalize(layout, out);
+    return true;
+}
+
+// parse_fields_fast's verdict without the values: the same numbers and trailers checked, nothing
+// stored, converted or derived (no attitude conversion). Only out.fields, status and count are
+// touched (by parse_trailer, which needs the S/T bits).
+bool fields_ok_fast(const Layout& layout, std::string_view text, Sample& out) {
+    out.fields = 0;
+    const PaddedFields f(text);
+    const char* p = f.begin;
+    const char* const end = f.end;
+    const std::size_t want = layout_fields(layout);
+    for (std::size_t k = 0; k < want; ++k) {
+        if (k != 0) {
+            if (p == end || *p != ',') return false;
+            ++p;
+        }
+        p = check_decimal(p, f.padded);
+        if (!p || (p != end && *p != ',')) return false;
+    }
+    for (int trailers = 0; p != end; ++trailers) {
+        if (trailers == 2 || *p != ',') return false;
+        ++p;
+        const void* hit = std::memchr(p, ',', static_cast<std::size_t>(end - p));
+        const char* stop = hit ? static_cast<const char*>(hit) : end;
+        const std::string_view tok(p, static_cast<std::size_t>(stop - p));
+        if (tok.empty() || (tok[0] != 'S' && tok[0] != 'T')) return false;
+        if (!parse_trailer(tok, 0, out, nullptr)) return false;
+        p = stop;
+    }
     return true;
 }
 
@@ -429,6 +526,18 @@ bool parse_ascii_sample(std::string_view line, Sample& out, std::string* error) 
     }
     out.raw.assign(line);
     return true;
+}
+
+bool ascii_sample_ok(std::string_view line, const LineCheck& check, Sample& scratch,
+                     std::string* error) {
+    if (check.status == LineStatus::Ok) {
+        const Layout* l = find_layout(check.code);
+        if (l && check.body.size() > check.header.size() &&
+            fields_ok_fast(*l, check.body.substr(check.header.size() + 1), scratch))
+            return true;
+    }
+    // Anything unusual: the parser itself gives the verdict and the message.
+    return parse_ascii_sample(line, scratch, error);
 }
 
 }  // namespace imuwb::protocol

@@ -60,7 +60,8 @@ void CaptureSummarizer::on_frame(const Frame& f) {
         return;
     }
     if (!is_async_data_code(f.check.code)) return;  // replies, errors: counted per code only
-    if (parse_ascii_sample(f.text(), sample_, &error_))
+    // Counted, not kept: the verdict without the values (f.check is check_line(f.text())).
+    if (ascii_sample_ok(f.text(), f.check, sample_, &error_))
         ++summary_.ascii_samples;
     else
         note_sample_error(f.offset);

@@ -1,6 +1,8 @@
 #include "imuwb/protocol/framer.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <utility>
 
 #include "imuwb/protocol/checksum.hpp"
 
@@ -16,6 +18,23 @@ constexpr std::array<bool, 256> make_plain_table() {
     return t;
 }
 constexpr auto kPlain = make_plain_table();
+
+// Whether the eight bytes at p are all plain (kPlain), in one word (SWAR). Exact per byte: with
+// the high bits cleared first, no sum below carries into the next byte.
+bool plain8(const std::uint8_t* p) noexcept {
+    constexpr std::uint64_t kOnes = ~std::uint64_t{0} / 255;  // 0x0101...
+    constexpr std::uint64_t kLow7 = kOnes * 0x7F;
+    constexpr std::uint64_t kHigh = kOnes * 0x80;
+    std::uint64_t w;
+    std::memcpy(&w, p, 8);
+    const std::uint64_t low = w & kLow7;
+    // Plain: high bit clear, low seven bits at least 0x20, not 0x7F (DEL), not '$'. The high bit
+    // of x + 0x7F is set exactly when the seven-bit x is not zero.
+    const std::uint64_t control = ~(low + kOnes * (0x80 - 0x20)) & kHigh;  // below 0x20
+    const std::uint64_t del = ~((low ^ kLow7) + kLow7) & kHigh;
+    const std::uint64_t dollar = ~((low ^ (kOnes * '$')) + kLow7) & kHigh;
+    return ((w & kHigh) | control | del | dollar) == 0;
+}
 
 // Bytes fed at a time into the internal buffer when a chunk ends inside a frame.
 constexpr std::size_t kAppendQuantum = 4096;
@@ -70,6 +89,7 @@ void StreamFramer::reset() {
     buf_.clear();
     head_ = true;
     any_frame_ = false;
+    line_resume_ = 0;
     oversized_ = false;
     oversized_offset_ = 0;
     oversized_size_ = 0;
@@ -122,6 +142,9 @@ void StreamFramer::finish() {
 }
 
 std::size_t StreamFramer::scan(std::span<const std::uint8_t> data, std::uint64_t base, bool eof) {
+    // Left by the scan that stopped inside the line data[0] starts (the bytes are held in buf_,
+    // or framed in place again from the chunk when they lie inside it: the same bytes).
+    const std::size_t resume = std::exchange(line_resume_, 0);
     std::size_t pos = 0;
     const std::size_t n = data.size();
     while (pos < n) {
@@ -131,7 +154,7 @@ std::size_t StreamFramer::scan(std::span<const std::uint8_t> data, std::uint64_t
         } else if (head_) {
             step = scan_head(data, pos, base, eof);
         } else if (data[pos] == kDollar) {
-            step = scan_line(data, pos, base, eof);
+            step = scan_line(data, pos, base, eof, pos == 0 ? resume : 0);
         } else if (data[pos] == kBinarySync) {
             step = scan_binary(data, pos, base, eof);
         } else {
@@ -183,9 +206,14 @@ StreamFramer::Step StreamFramer::scan_head(std::span<const std::uint8_t> data, s
 }
 
 StreamFramer::Step StreamFramer::scan_line(std::span<const std::uint8_t> data, std::size_t& pos,
-                                           std::uint64_t base, bool eof) {
+                                           std::uint64_t base, bool eof, std::size_t resume) {
     const std::size_t n = data.size();
-    std::size_t j = pos + 1;
+    // Bytes pos + 1 .. pos + resume - 1 were found plain when this line was scanned before.
+    std::size_t j = pos + std::max<std::size_t>(resume, 1);
+    // Eight plain bytes at a time, up to the length limit (checked byte by byte below).
+    const std::size_t fast_end = std::min(n, pos + kMaxLineLength);
+    while (j + 8 <= fast_end && plain8(data.data() + j))
+        j += 8;
     while (j < n) {
         const std::uint8_t b = data[j];
         if (kPlain[b]) {
@@ -206,7 +234,10 @@ StreamFramer::Step StreamFramer::scan_line(std::span<const std::uint8_t> data, s
         if (is_eol(b)) {
             std::size_t term = 1;
             if (b == kCr) {
-                if (j + 1 == n && !eof) return Step::NeedMore;
+                if (j + 1 == n && !eof) {
+                    line_resume_ = j - pos;
+                    return Step::NeedMore;
+                }
                 if (j + 1 < n && data[j + 1] == kLf) term = 2;
             }
             emit_line(content, base + pos, j - pos + term, false);
@@ -221,7 +252,10 @@ StreamFramer::Step StreamFramer::scan_line(std::span<const std::uint8_t> data, s
         pos = j;
         return Step::Consumed;
     }
-    if (!eof) return Step::NeedMore;
+    if (!eof) {
+        line_resume_ = j - pos;
+        return Step::NeedMore;
+    }
     emit_line(data.subspan(pos), base + pos, n - pos, true);
     pos = n;
     return Step::Consumed;

@@ -2,6 +2,10 @@
 
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace imuwb::protocol {
 namespace {
 
@@ -23,10 +27,10 @@ bool parse_hex(std::string_view digits, std::uint16_t& out) noexcept {
     return true;
 }
 
-LineCheck malformed(LineCheck c, const char* reason) noexcept {
+// Marks `c` Malformed; check_line then returns `c` itself (one named result: no copies of it).
+void malformed(LineCheck& c, const char* reason) noexcept {
     c.status = LineStatus::Malformed;
     c.reason = reason;
-    return c;
 }
 
 }  // namespace
@@ -54,6 +58,27 @@ bool printable_xor(std::string_view body, std::uint8_t& xor_out) noexcept {
     const auto has_zero = [](std::uint64_t v) { return (v - kOnes) & ~v & kHigh; };
     std::uint64_t acc = 0, bad = 0;
     std::size_t i = 0;
+#if defined(__SSE2__)
+    // Sixteen bytes at a time first (signed bytes: 0x20..0x7E is > 0x1F and < 0x7F; bytes of
+    // 0x80 and up are negative and fail the first test).
+    {
+        __m128i vacc = _mm_setzero_si128(), vbad = _mm_setzero_si128();
+        const __m128i lo = _mm_set1_epi8(0x1F), hi = _mm_set1_epi8(0x7F);
+        const __m128i dollar = _mm_set1_epi8('$'), star = _mm_set1_epi8('*');
+        for (; i + 16 <= body.size(); i += 16) {
+            const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(body.data() + i));
+            vacc = _mm_xor_si128(vacc, v);
+            const __m128i printable = _mm_and_si128(_mm_cmpgt_epi8(v, lo), _mm_cmplt_epi8(v, hi));
+            const __m128i stray = _mm_or_si128(_mm_cmpeq_epi8(v, dollar), _mm_cmpeq_epi8(v, star));
+            vbad = _mm_or_si128(vbad, _mm_andnot_si128(printable, _mm_set1_epi8(-1)));
+            vbad = _mm_or_si128(vbad, stray);
+        }
+        std::uint64_t halves[2];
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(halves), vacc);
+        acc = halves[0] ^ halves[1];
+        bad = static_cast<std::uint64_t>(_mm_movemask_epi8(vbad));
+    }
+#endif
     for (; i + 8 <= body.size(); i += 8) {
         std::uint64_t w;
         std::memcpy(&w, body.data() + i, 8);
@@ -80,22 +105,37 @@ LineCheck check_line(std::string_view line) noexcept {
     LineCheck c;
     while (!line.empty() && (line.back() == '\r' || line.back() == '\n'))
         line.remove_suffix(1);
-    if (line.empty() || line.front() != '$') return malformed(c, "line does not start with '$'");
-    if (line.size() > kMaxLineLength) return malformed(c, "line longer than 320 bytes");
+    if (line.empty() || line.front() != '$') {
+        malformed(c, "line does not start with '$'");
+        return c;
+    }
+    if (line.size() > kMaxLineLength) {
+        malformed(c, "line longer than 320 bytes");
+        return c;
+    }
     const std::size_t star = line.rfind('*');
-    if (star == std::string_view::npos) return malformed(c, "no '*' before the checksum");
+    if (star == std::string_view::npos) {
+        malformed(c, "no '*' before the checksum");
+        return c;
+    }
     c.body = line.substr(1, star - 1);
     // One pass: the printable check and the XOR (most lines carry an XOR-8 checksum).
     std::uint8_t x = 0;
-    if (!printable_xor(c.body, x))
-        return malformed(c, "non-printable or stray byte between '$' and '*'");
+    if (!printable_xor(c.body, x)) {
+        malformed(c, "non-printable or stray byte between '$' and '*'");
+        return c;
+    }
     const std::size_t comma = c.body.find(',');
     c.header = c.body.substr(0, comma);
-    if (c.header.size() != 5 || c.header[0] != 'V' || c.header[1] != 'N')
-        return malformed(c, "header is not 'VN' followed by a three-letter code");
+    if (c.header.size() != 5 || c.header[0] != 'V' || c.header[1] != 'N') {
+        malformed(c, "header is not 'VN' followed by a three-letter code");
+        return c;
+    }
     for (char ch : c.header.substr(2))
-        if (ch < 'A' || ch > 'Z')
-            return malformed(c, "header is not 'VN' followed by a three-letter code");
+        if (ch < 'A' || ch > 'Z') {
+            malformed(c, "header is not 'VN' followed by a three-letter code");
+            return c;
+        }
     c.code = c.header.substr(2);
 
     const std::string_view digits = line.substr(star + 1);
@@ -106,14 +146,21 @@ LineCheck check_line(std::string_view line) noexcept {
     }
     if (digits.size() == 2) {
         c.mode = ChecksumMode::Xor8;
-        if (!parse_hex(digits, c.expected)) return malformed(c, "checksum digits are not hex");
+        if (!parse_hex(digits, c.expected)) {
+            malformed(c, "checksum digits are not hex");
+            return c;
+        }
         c.computed = x;
     } else if (digits.size() == 4) {
         c.mode = ChecksumMode::Crc16;
-        if (!parse_hex(digits, c.expected)) return malformed(c, "checksum digits are not hex");
+        if (!parse_hex(digits, c.expected)) {
+            malformed(c, "checksum digits are not hex");
+            return c;
+        }
         c.computed = crc16(c.body);
     } else {
-        return malformed(c, "checksum is neither 2 nor 4 hex digits");
+        malformed(c, "checksum is neither 2 nor 4 hex digits");
+        return c;
     }
     if (c.expected != c.computed) {
         c.status = LineStatus::BadChecksum;

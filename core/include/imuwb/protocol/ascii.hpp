@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "imuwb/protocol/line.hpp"
 #include "imuwb/protocol/sample.hpp"
 
 namespace imuwb::protocol {
@@ -35,6 +36,14 @@ std::size_t data_field_count(MessageKind kind) noexcept;
 // error != nullptr, says why (which field index, what was expected). On success `out` is fully
 // reset and filled; out.raw = the line without its ending.
 bool parse_ascii_sample(std::string_view line, Sample& out, std::string* error = nullptr);
+
+// The verdict of parse_ascii_sample(line, scratch, error), for callers that only count good
+// samples: `check` must be check_line(line). A line whose fields the fast path accepts is
+// accepted without storing, converting or deriving any value (no quat_from_ypr); anything else
+// goes through parse_ascii_sample, so the result and the error message are the same. `scratch`
+// is left in an unspecified state.
+bool ascii_sample_ok(std::string_view line, const LineCheck& check, Sample& scratch,
+                     std::string* error = nullptr);
 
 // Parses the comma-separated data fields of a message of the given kind (everything after the
 // header, e.g. for "$VNYMR,a,b,...*hh" the text "a,b,..."), without framing or checksum. Used for

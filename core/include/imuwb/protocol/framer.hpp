@@ -146,7 +146,7 @@ class StreamFramer {
     Step scan_head(std::span<const std::uint8_t> data, std::size_t& pos, std::uint64_t base,
                    bool eof);
     Step scan_line(std::span<const std::uint8_t> data, std::size_t& pos, std::uint64_t base,
-                   bool eof);
+                   bool eof, std::size_t resume);
     Step scan_binary(std::span<const std::uint8_t> data, std::size_t& pos, std::uint64_t base,
                      bool eof);
     Step scan_oversized(std::span<const std::uint8_t> data, std::size_t& pos, bool eof);
@@ -164,6 +164,9 @@ class StreamFramer {
     std::vector<std::uint8_t> buf_;  // bytes of an incomplete frame (bounded)
     bool head_ = true;               // nothing framed yet: the stream may start mid-line
     bool any_frame_ = false;
+    // When a scan stopped inside a line for want of bytes: how far (from its '$') the line was
+    // found plain, so that the next scan of it (after more bytes arrive) goes on from there.
+    std::size_t line_resume_ = 0;
     // An oversized line being discarded.
     bool oversized_ = false;
     std::uint64_t oversized_offset_ = 0;
