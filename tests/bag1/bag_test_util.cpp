@@ -64,8 +64,8 @@ std::filesystem::path python_bag(const std::filesystem::path& dir, const std::st
     return out;
 }
 
-const std::vector<double>& column(const session::Session& s, std::string_view name) {
-    if (const auto* c = s.find(name)) return c->values;
+std::vector<double> column(const session::Session& s, std::string_view name) {
+    if (const auto* c = s.find(name)) return c->values.to_vector();
     ADD_FAILURE() << "no channel " << name;
     static thread_local std::vector<double> missing;
     missing.assign(s.size(), std::numeric_limits<double>::quiet_NaN());

@@ -24,7 +24,7 @@ std::filesystem::path python_bag(const std::filesystem::path& dir, const std::st
                                  const std::string& compression = "none");
 
 // The values of channel `name`; a test failure and NaNs (one per sample) when it is missing.
-const std::vector<double>& column(const session::Session& s, std::string_view name);
+std::vector<double> column(const session::Session& s, std::string_view name);
 
 }  // namespace imuwb::bag1::test
 

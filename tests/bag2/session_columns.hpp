@@ -8,14 +8,14 @@
 
 namespace imuwb::bag2::test {
 
-inline const std::vector<double>& col(const session::Session& s, const char* name) {
+inline std::vector<double> col(const session::Session& s, const char* name) {
     static const std::vector<double> empty;
     const auto* c = s.find(name);
     if (c == nullptr) {
         ADD_FAILURE() << "no channel " << name;
         return empty;
     }
-    return c->values;
+    return c->values.to_vector();
 }
 
 }  // namespace imuwb::bag2::test

@@ -110,7 +110,7 @@ void BM_LoadText1e7(benchmark::State& state) {
             break;
         }
         n = r.session.size();
-        benchmark::DoNotOptimize(r.session.channels.front().values.data());
+        benchmark::DoNotOptimize(r.session.channels.front().values.raw_data());
     }
     const double file_mb = static_cast<double>(std::filesystem::file_size(p)) / 1e6;
     state.counters["rows"] = static_cast<double>(n);

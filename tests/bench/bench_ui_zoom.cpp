@@ -62,9 +62,10 @@ std::shared_ptr<const imuwb::session::Session> five_hours_200hz() {
         c.quantity = sp.q;
         c.unit = imuwb::session::si_unit(sp.q);
         std::normal_distribution<double> d(sp.mean, sp.sigma);
-        c.values.resize(kN);
-        for (auto& v : c.values)
+        std::vector<double> vals(kN);
+        for (auto& v : vals)
             v = d(rng);
+        c.values = std::move(vals);
         s->channels.push_back(std::move(c));
     }
     return s;

@@ -38,13 +38,14 @@ inline session::Session make_five_hour_session() {
                           {"mag_z", Quantity::MagneticField, 4e-5, 1e-7}};
     for (const auto& sp : specs) {
         session::Channel c{sp.name, sp.q, session::si_unit(sp.q), {}};
-        c.values.resize(kN);
+        std::vector<double> vals(kN);
         std::normal_distribution<double> d(sp.mean, sp.sigma);
         double walk = 0;
-        for (auto& v : c.values) {
+        for (auto& v : vals) {
             walk += sp.sigma * 1e-3 * d(rng) / (std::abs(sp.mean) + sp.sigma);
             v = d(rng) + walk;
         }
+        c.values = std::move(vals);
         s.channels.push_back(std::move(c));
     }
     return s;

@@ -44,12 +44,13 @@ session::Session simulated() {
     const double white = std::sqrt(kRate), step = std::sqrt(1.0 / kRate);
     for (const auto& a : axes) {
         session::Channel c{a.name, a.q, session::si_unit(a.q), {}};
-        c.values.resize(kSamples);
+        std::vector<double> vals(kSamples);
         double bias = 0;
-        for (auto& v : c.values) {
+        for (auto& v : vals) {
             v = a.mean + bias + a.n * white * z(rng);
             bias += a.k * step * z(rng);
         }
+        c.values = std::move(vals);
         s.channels.push_back(std::move(c));
     }
     return s;

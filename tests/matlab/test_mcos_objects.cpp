@@ -33,9 +33,9 @@ mm::ReadResult read(const std::filesystem::path& p, const std::string& var, doub
     return mm::read_mat(p, o);
 }
 
-const std::vector<double>& channel(const mm::ReadResult& r, const std::string& name) {
+std::vector<double> channel(const mm::ReadResult& r, const std::string& name) {
     static const std::vector<double> none;
-    if (const auto* c = r.session.find(name)) return c->values;
+    if (const auto* c = r.session.find(name)) return c->values.to_vector();
     ADD_FAILURE() << "no channel " << name;
     return none;
 }

@@ -43,8 +43,8 @@ Session sample_session(std::size_t n) {
     add("odd name/with-chars", Quantity::Other, "counts");
     add("2nd", Quantity::Other, "");
     if (n > 5) {
-        s.channels[0].values[3] = std::numeric_limits<double>::quiet_NaN();  // a missing sample
-        s.channels[1].values[5] = -0.0;
+        s.channels[0].values.set(3, std::numeric_limits<double>::quiet_NaN());  // a missing sample
+        s.channels[1].values.set(5, -0.0);
     }
     return s;
 }
@@ -123,7 +123,7 @@ TEST(MatlabRoundTrip, V73AndUncompressedKeepEverySample) {
 TEST(MatlabRoundTrip, EmptySessionAndMismatchedChannel) {
     const auto dir = imuwb::test::scratch_dir("matlab_roundtrip_edge");
     Session s = sample_session(3);
-    s.channels[2].values.pop_back();
+    s.channels[2].values.resize(s.channels[2].values.size() - 1);
     try {
         write_mat(s, dir / "bad.mat");
         FAIL();

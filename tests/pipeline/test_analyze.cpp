@@ -29,9 +29,10 @@ session::Session synthetic_gyro_session(std::uint32_t seed) {
     for (int a = 0; a < 3; ++a) {
         session::Channel c{names[a], session::Quantity::AngularRate, "rad/s", {}};
         std::normal_distribution<double> noise(0.01 * (a + 1), kSigma[a]);  // with a bias
-        c.values.resize(kSamples);
-        for (auto& v : c.values)
+        std::vector<double> vals(kSamples);
+        for (auto& v : vals)
             v = noise(rng);
+        c.values = std::move(vals);
         s.channels.push_back(std::move(c));
     }
     return s;
@@ -55,7 +56,8 @@ TEST(Pipeline, RecoversAngleRandomWalkOfWhiteNoisePerAxis) {
         // terms absorbing a little of the white noise.
         EXPECT_NEAR(n.value / expected, 1.0, 0.03) << c.name;
         // Statistics are those of the channel's samples.
-        const auto direct = analysis::compute_stats(s.channels[static_cast<std::size_t>(a)].values);
+        const auto direct =
+            analysis::compute_stats(s.channels[static_cast<std::size_t>(a)].values.to_vector());
         EXPECT_DOUBLE_EQ(c.stats.mean, direct.mean);
         EXPECT_DOUBLE_EQ(c.stats.stddev, direct.stddev);
     }
@@ -71,8 +73,8 @@ TEST(Pipeline, TimeRangeSelectsTheSamplesInside) {
     ASSERT_EQ(r.status, Status::Ok) << r.message;
     EXPECT_EQ(r.first_sample, 10000u);
     EXPECT_EQ(r.samples, 10000u);
-    const std::span<const double> part(s.channels[0].values.data() + 10000, 10000);
-    EXPECT_DOUBLE_EQ(r.channels[0].stats.mean, analysis::compute_stats(part).mean);
+    const session::DoubleView part(s.channels[0].values, 10000, 10000);
+    EXPECT_DOUBLE_EQ(r.channels[0].stats.mean, analysis::compute_stats(part.span()).mean);
 }
 
 TEST(Pipeline, UnknownChannelIsNamedInTheError) {

@@ -113,9 +113,11 @@ TEST(SessionWriterReader, RoundTripKeepsEveryLineAndMetadata) {
     EXPECT_EQ(s.report.lines_bad, 1u);
     EXPECT_NEAR(s.rate_hz, 40.0, 1e-6);  // 1e-6: 25 ms steps written in integer ns
     EXPECT_NEAR(s.duration_s(), (n - 1) * 0.025, 1e-9);
-    // gyro_z of the line is -00.000551 rad/s (the field as written).
-    EXPECT_DOUBLE_EQ(ch(s, "gyro_z").values[0], -0.000551);
-    EXPECT_DOUBLE_EQ(ch(s, "mag_x").values[0], -0.0049e-4);  // Gauss -> tesla
+    // gyro_z of the line is -00.000551 rad/s (the field as written), held as the nearest float
+    // (the unit's 6 digits; session/column.hpp), and read back as that float exactly.
+    EXPECT_TRUE(ch(s, "gyro_z").values.is_f32());
+    EXPECT_EQ(ch(s, "gyro_z").values[0], static_cast<double>(-0.000551f));
+    EXPECT_FLOAT_EQ(static_cast<float>(ch(s, "mag_x").values[0]), -0.0049e-4f);  // G -> T
     EXPECT_EQ(s.device.serial, "0100012345");
     EXPECT_EQ(s.metadata["config"]["baud"], 115200);
     EXPECT_EQ(s.metadata["notes"], "bench test");

@@ -212,7 +212,7 @@ TEST_F(Exports, SessionAsCsvAndImuwbReadsBack) {
         ASSERT_TRUE(back && orig);
         ASSERT_GT(back->values.size(), 10u);
         ASSERT_GT(orig->values.size(), 10u);
-        EXPECT_NEAR(back->values.at(10), orig->values.at(10), 1e-9);
+        EXPECT_NEAR(back->values[10], orig->values[10], 1e-9);
     }
 }
 

@@ -105,8 +105,12 @@ TEST(LivePage, SimulatedVn100At200HzIsPlottedAndEverythingIsRecorded) {
     ASSERT_TRUE(fx && fy);
     ASSERT_GT(view.size(), 400u);
     const auto vx = view.channel(0), vy = view.channel(1);
+    // The file's columns hold the unit's digits as float32 (session/column.hpp), the view the
+    // decoded doubles: the same sample is the nearest float to the view's value.
+    ASSERT_TRUE(fx->values.is_f32());
+    const auto f32 = [](double v) { return static_cast<double>(static_cast<float>(v)); };
     std::size_t j = 0;
-    while (j < fx->values.size() && !(fx->values[j] == vx[50] && fy->values[j] == vy[50]))
+    while (j < fx->values.size() && !(fx->values[j] == f32(vx[50]) && fy->values[j] == f32(vy[50])))
         ++j;
     ASSERT_LT(j, fx->values.size()) << "the view's 50th sample is not in the file";
     std::size_t matched = 0;
@@ -114,8 +118,8 @@ TEST(LivePage, SimulatedVn100At200HzIsPlottedAndEverythingIsRecorded) {
     // holds beyond that arrived after the stop (under ASan the queued stop can take longer than
     // a fixed margin of 50 samples: regression of a run that read past the file's end).
     for (std::size_t i = 50; i < view.size() && j < fx->values.size(); ++i, ++j) {
-        ASSERT_EQ(vx[i], fx->values[j]) << "view sample " << i << ", file sample " << j;
-        ASSERT_EQ(vy[i], fy->values[j]) << "view sample " << i << ", file sample " << j;
+        ASSERT_EQ(f32(vx[i]), fx->values[j]) << "view sample " << i << ", file sample " << j;
+        ASSERT_EQ(f32(vy[i]), fy->values[j]) << "view sample " << i << ", file sample " << j;
         ++matched;
     }
     EXPECT_GT(matched, 300u);

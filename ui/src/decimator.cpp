@@ -12,9 +12,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Appends the first, min, max, last of [i0, i1) in time order (duplicates dropped).
 template <typename MinMax>
-void emit_column(std::span<const double> t, std::span<const double> y, std::size_t i0,
-                 std::size_t i1, double scale, MinMax&& min_max, QList<QPointF>& out,
-                 bool extremes_only) {
+void emit_column(std::span<const double> t, Samples y, std::size_t i0, std::size_t i1, double scale,
+                 MinMax&& min_max, QList<QPointF>& out, bool extremes_only) {
     if (i0 >= i1) return;
     double lo = kInf, hi = -kInf;
     std::size_t ilo = i0, ihi = i0;
@@ -30,8 +29,8 @@ void emit_column(std::span<const double> t, std::span<const double> y, std::size
     }
 }
 
-void scan(std::span<const double> y, std::size_t i0, std::size_t i1, double& lo, double& hi,
-          std::size_t& ilo, std::size_t& ihi) {
+void scan(Samples y, std::size_t i0, std::size_t i1, double& lo, double& hi, std::size_t& ilo,
+          std::size_t& ihi) {
     for (std::size_t i = i0; i < i1; ++i) {
         const double v = y[i];
         if (v < lo) {
@@ -56,8 +55,8 @@ std::pair<std::size_t, std::size_t> index_range(std::span<const double> t, doubl
 }
 
 template <typename MinMax>
-QList<QPointF> decimate(std::span<const double> t, std::span<const double> y, double t0, double t1,
-                        int pixels, double scale, MinMax&& min_max, bool extremes_only = false) {
+QList<QPointF> decimate(std::span<const double> t, Samples y, double t0, double t1, int pixels,
+                        double scale, MinMax&& min_max, bool extremes_only = false) {
     QList<QPointF> out;
     if (t.empty() || !(t1 > t0)) return out;
     pixels = std::max(pixels, 1);
@@ -85,8 +84,8 @@ QList<QPointF> decimate(std::span<const double> t, std::span<const double> y, do
 
 }  // namespace
 
-Decimator::Decimator(std::span<const double> time, std::span<const double> values)
-    : time_(time), values_(values.first(std::min(values.size(), time.size()))) {
+Decimator::Decimator(std::span<const double> time, Samples values)
+    : time_(time), values_(values.subspan(0, std::min(values.size(), time.size()))) {
     time_ = time_.first(values_.size());
     const std::size_t blocks = (values_.size() + kBlock - 1) / kBlock;
     block_min_.assign(blocks, kInf);

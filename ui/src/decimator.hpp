@@ -10,6 +10,8 @@
 #include <QList>
 #include <QPointF>
 
+#include "imuwb/common/samples.hpp"
+
 namespace imuwb::ui {
 
 class Decimator {
@@ -19,7 +21,7 @@ class Decimator {
     Decimator() = default;
     // `time` ascending (seconds), `values` the same length (NaN where a sample is missing).
     // Both must outlive the decimator (they are a loaded session's columns).
-    Decimator(std::span<const double> time, std::span<const double> values);
+    Decimator(std::span<const double> time, Samples values);
 
     std::size_t size() const noexcept { return time_.size(); }
     // Points for [t0, t1] over `pixels` columns (at most 4 per column, plus the samples just
@@ -34,7 +36,8 @@ class Decimator {
     void min_max(std::size_t i0, std::size_t i1, double& lo, double& hi, std::size_t& ilo,
                  std::size_t& ihi) const;
 
-    std::span<const double> time_, values_;
+    std::span<const double> time_;
+    Samples values_;
     std::vector<double> block_min_, block_max_;
     std::vector<std::size_t> block_imin_, block_imax_;
 };

@@ -162,8 +162,8 @@ void OverviewView::rebuildPlots() {
         if (session_) {
             for (const auto& name : group_channels(g))
                 if (const auto* c = session_->find(name))
-                    traces.push_back(
-                        {axis_label(name), Decimator(session_->time_s, c->values), session_});
+                    traces.push_back({axis_label(name),
+                                      Decimator(session_->time_s, c->values.samples()), session_});
         }
         plot->setVisible(!traces.empty());
         const double t0 = session_ && session_->size() ? session_->time_s.front() : 0.0;

@@ -168,8 +168,7 @@ bool b1_stats(std::span<const double> x, std::int64_t m, WorkMeter& meter, B1Sta
 
 }  // namespace
 
-AllanResult compute_allan(std::span<const double> data, const AllanOptions& o,
-                          const ProgressFn& progress) {
+AllanResult compute_allan(Samples data, const AllanOptions& o, const ProgressFn& progress) {
     AllanResult r;
     r.estimator = o.estimator;
     r.tau0 = o.tau0;
@@ -185,13 +184,17 @@ AllanResult compute_allan(std::span<const double> data, const AllanOptions& o,
         return fail(
             r, Status::Error,
             "ci_level must be a two-sided confidence level in (0, 1), got " + fmt(o.ci_level));
-    for (std::size_t i = 0; i < data.size(); ++i) {
-        if (!std::isfinite(data[i]))
-            return fail(r, Status::Error,
-                        std::string(std::isnan(data[i]) ? "NaN" : "infinite value") + " in the " +
-                            input_name(o.input) + " input at index " + std::to_string(i) + " (of " +
-                            std::to_string(data.size()) +
-                            " samples); the Allan estimators need finite samples");
+    const std::size_t bad = data.visit([](auto d) {
+        for (std::size_t i = 0; i < d.size(); ++i)
+            if (!std::isfinite(d[i])) return i;
+        return d.size();
+    });
+    if (const std::size_t i = bad; i < data.size()) {
+        return fail(r, Status::Error,
+                    std::string(std::isnan(data[i]) ? "NaN" : "infinite value") + " in the " +
+                        input_name(o.input) + " input at index " + std::to_string(i) + " (of " +
+                        std::to_string(data.size()) +
+                        " samples); the Allan estimators need finite samples");
     }
     const std::int64_t np = phase_count(o.input, data.size());
     if (o.grid.kind == TauGrid::Kind::Explicit) {

@@ -24,9 +24,9 @@ int level_of(std::int64_t m) {
 void NoiseIdentifier::prepare(std::int64_t max_m) {
     if (input_ != InputKind::Rate) return;
     const int top = level_of(max_m);
-    std::span<const double> prev = data_;
+    Samples prev = data_;
     for (int j = static_cast<int>(levels_.size()) + 1; j <= top; ++j) {
-        if (j > 1) prev = levels_.back().span();
+        if (j > 1) prev = std::span<const double>(std::as_const(levels_.back()).span());
         BigBuffer next(prev.size() / 2);
         double* out = next.data();
         for (std::size_t i = 0; i < next.size(); ++i)
@@ -35,13 +35,15 @@ void NoiseIdentifier::prepare(std::int64_t max_m) {
     }
 }
 
-std::span<const double> NoiseIdentifier::level_for(std::int64_t m, std::int64_t& m_eff) const {
+Samples NoiseIdentifier::level_for(std::int64_t m, std::int64_t& m_eff) const {
     const int j = input_ == InputKind::Rate
                       ? std::min<int>(level_of(m), static_cast<int>(levels_.size()))
                       : 0;
     const std::int64_t b = std::int64_t{1} << j;
     m_eff = std::max<std::int64_t>(1, (m + b / 2) / b);  // m / b rounded
-    std::span<const double> s = j == 0 ? data_ : levels_[static_cast<std::size_t>(j - 1)].span();
+    Samples s = j == 0 ? data_
+                       : Samples(std::span<const double>(
+                             std::as_const(levels_[static_cast<std::size_t>(j - 1)]).span()));
     // At most kIdBlocks blocks (rate) or points (phase): the central part of the record.
     const auto um = static_cast<std::size_t>(m_eff);
     const std::size_t keep = input_ == InputKind::Rate
@@ -53,7 +55,7 @@ std::span<const double> NoiseIdentifier::level_for(std::int64_t m, std::int64_t&
 
 NoiseId NoiseIdentifier::identify(std::int64_t m) const {
     std::int64_t m_eff = 1;
-    const std::span<const double> s = level_for(m, m_eff);
+    const Samples s = level_for(m, m_eff);
     return identify_noise_lag1(s, input_, m_eff, dmax_);
 }
 

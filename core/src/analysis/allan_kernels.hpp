@@ -60,9 +60,10 @@ using BigBuffer = HugeArray<double>;
 
 // Sum of v: four double lanes per block of kBlock values, long double across blocks.
 long double accurate_sum(std::span<const double> v);
+long double accurate_sum(std::span<const float> v);
 
 // The phase points of to_phase() written to out (out.size() == phase_count(input, n)).
-void fill_phase(std::span<const double> data, InputKind input, double tau0, std::span<double> out);
+void fill_phase(Samples data, InputKind input, double tau0, std::span<double> out);
 
 // Noise identification for the taus of one run (allan_confidence.cpp). For speed it calls
 // identify_noise_lag1 on at most kIdBlocks points (the central part of the record), and for
@@ -72,7 +73,7 @@ class NoiseIdentifier {
   public:
     static constexpr std::int64_t kIdBlocks = 1 << 14;
 
-    NoiseIdentifier(std::span<const double> data, InputKind input, int dmax)
+    NoiseIdentifier(Samples data, InputKind input, int dmax)
         : data_(data), input_(input), dmax_(dmax) {}
     // Builds the pyramid levels needed up to max_m (rate input). Throws std::bad_alloc.
     void prepare(std::int64_t max_m);
@@ -82,9 +83,9 @@ class NoiseIdentifier {
     std::int64_t cost(std::int64_t m) const;
 
   private:
-    std::span<const double> level_for(std::int64_t m, std::int64_t& m_eff) const;
+    Samples level_for(std::int64_t m, std::int64_t& m_eff) const;
 
-    std::span<const double> data_;
+    Samples data_;
     InputKind input_;
     int dmax_;
     std::vector<BigBuffer> levels_;  // levels_[j - 1]: means of blocks of 2^j samples

@@ -69,8 +69,7 @@ bool lag1(const std::vector<double>& z, double& r1) {
 
 }  // namespace
 
-NoiseId identify_noise_lag1(std::span<const double> data, InputKind input, std::int64_t m,
-                            int dmax) {
+NoiseId identify_noise_lag1(Samples data, InputKind input, std::int64_t m, int dmax) {
     if (m < 1 || dmax < 1) return {};
     const auto um = static_cast<std::size_t>(m);
     std::vector<double> z;

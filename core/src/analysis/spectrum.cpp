@@ -27,7 +27,7 @@ constexpr std::size_t kLobe = 2;
 
 }  // namespace
 
-Psd welch_psd(std::span<const double> x, double fs, std::size_t segment) {
+Psd welch_psd(Samples x, double fs, std::size_t segment) {
     Psd p;
     if (x.size() < 16 || !(fs > 0)) return p;
     const std::size_t L = floor_pow2(std::clamp<std::size_t>(segment, 16, x.size()));
@@ -64,7 +64,7 @@ Psd welch_psd(std::span<const double> x, double fs, std::size_t segment) {
     return p;
 }
 
-SpectralPeak check_sinusoid_in_spectrum(std::span<const double> x, double fs, double f) {
+SpectralPeak check_sinusoid_in_spectrum(Samples x, double fs, double f) {
     SpectralPeak r;
     std::ostringstream note;
     if (!(f > 0) || !(fs > 0) || !(f < fs / 2)) {

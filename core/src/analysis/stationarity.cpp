@@ -34,7 +34,7 @@ std::string num(double v) {
 }  // namespace
 
 Stationarity find_stationary_range(std::span<const double> time,
-                                   const std::vector<std::span<const double>>& channels,
+                                   const std::vector<Samples>& channels,
                                    const StationarityOptions& o) {
     Stationarity r;
     r.window_s = o.window_s;

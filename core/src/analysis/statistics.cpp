@@ -39,13 +39,13 @@ double quantile_sorted(std::span<const double> sorted, double p) {
     return sorted[i] + frac * (sorted[i + 1] - sorted[i]);
 }
 
-ChannelStats compute_stats(std::span<const double> data, const StatsOptions& options) {
+ChannelStats compute_stats(Samples data, const StatsOptions& options) {
     if (!options.sorted) return compute_stats(data, {}, options);
     const std::vector<double> sorted = sorted_finite(data);
     return compute_stats(data, sorted, options);
 }
 
-ChannelStats compute_stats(std::span<const double> data, std::span<const double> sorted,
+ChannelStats compute_stats(Samples data, std::span<const double> sorted,
                            const StatsOptions& options) {
     ChannelStats s;
     // Pass 1: counts, extremes, compensated mean.

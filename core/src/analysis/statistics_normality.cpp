@@ -77,11 +77,10 @@ const std::uint64_t* radix_sort(std::uint64_t* keys, std::uint64_t* tmp, std::si
 // Measured here on 9 x 720k noisy doubles (CPU time, busy machine): std::sort on a plain vector
 // 620-760 ms; this radix sort on huge-page scratch 110-160 ms. On 4 KiB pages the radix sort
 // lost: its scratch arrays' page faults cost more than the sort (see common/huge_pages.hpp).
-std::vector<double> sorted_finite(std::span<const double> data) {
+std::vector<double> sorted_finite(Samples data) {
     std::vector<double> v;
-    v.reserve(data.size());
-    advise_huge_pages(v.data(), v.capacity() * sizeof(double));
     if (data.size() < 4096) {
+        v.reserve(data.size());
         for (double x : data)
             if (std::isfinite(x)) v.push_back(x);
         std::sort(v.begin(), v.end());
@@ -92,6 +91,14 @@ std::vector<double> sorted_finite(std::span<const double> data) {
     for (double x : data)
         if (std::isfinite(x)) a[n++] = key_of(x);
     const std::uint64_t* sorted = radix_sort(a.data(), b.data(), n);
+    // The scratch that does not hold the result goes before the result is made: at most two
+    // arrays of the data's size live at once, not three (a day at 200 Hz: 277 MB less a channel).
+    if (sorted == a.data())
+        b = HugeArray<std::uint64_t>();
+    else
+        a = HugeArray<std::uint64_t>();
+    v.reserve(n);
+    advise_huge_pages(v.data(), v.capacity() * sizeof(double));
     for (std::size_t i = 0; i < n; ++i)
         v.push_back(value_of(sorted[i]));
     return v;

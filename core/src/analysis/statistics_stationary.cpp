@@ -8,8 +8,7 @@ namespace imuwb::analysis {
 namespace {
 
 // Mean of the rows whose three components are all finite; returns the row count.
-std::size_t mean3(std::span<const double> x, std::span<const double> y, std::span<const double> z,
-                  Eigen::Vector3d& out) {
+std::size_t mean3(Samples x, Samples y, Samples z, Eigen::Vector3d& out) {
     const std::size_t n = std::min({x.size(), y.size(), z.size()});
     // Two passes (mean, then the mean deviation) keep full precision for offsets like 9.8.
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -41,9 +40,8 @@ Tilt tilt_from_specific_force(const Eigen::Vector3d& f) {
     return t;
 }
 
-StationarySummary stationary_summary(std::span<const double> ax, std::span<const double> ay,
-                                     std::span<const double> az, std::span<const double> mx,
-                                     std::span<const double> my, std::span<const double> mz) {
+StationarySummary stationary_summary(Samples ax, Samples ay, Samples az, Samples mx, Samples my,
+                                     Samples mz) {
     StationarySummary s;
     s.accel_samples = mean3(ax, ay, az, s.mean_specific_force);
     s.accel_defined = s.accel_samples > 0;

@@ -57,7 +57,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::int64_t kDefaultStartNs = 1000000000ll * 1000000000ll;  // 1e9 s
 
 struct Columns {
-    const std::vector<double>* c[3] = {nullptr, nullptr, nullptr};
+    const session::Column* c[3] = {nullptr, nullptr, nullptr};
     bool any() const { return c[0] || c[1] || c[2]; }
     double at(int k, std::size_t i) const {
         const auto* v = c[k];

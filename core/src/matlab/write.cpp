@@ -111,7 +111,7 @@ void write_mat(const session::Session& s, const std::filesystem::path& file,
     if (!names || !units || !quantities) throw MatError(fname + ": cannot create the structs");
     for (std::size_t i = 0; i < s.channels.size(); ++i) {
         const auto& c = s.channels[i];
-        b.set(st.get(), ids[i], make_vector(c.values));
+        b.set(st.get(), ids[i], make_vector(c.values.to_vector()));
         b.set(names.get(), ids[i], make_string(c.name));
         b.set(units.get(), ids[i], make_string(c.unit));
         b.set(quantities.get(), ids[i], make_string(session::to_string(c.quantity)));

@@ -18,7 +18,7 @@ NoiseParams estimate_noise_from_rate(std::span<const double> rate, double tau0,
     return p;
 }
 
-void check_periodic_in_spectrum(NoiseParams& params, std::span<const double> rate, double tau0) {
+void check_periodic_in_spectrum(NoiseParams& params, Samples rate, double tau0) {
     auto& per = params.fit.periodic;
     if (per.found && tau0 > 0)
         per.spectrum = analysis::check_sinusoid_in_spectrum(rate, 1.0 / tau0, per.frequency_hz);

@@ -62,7 +62,8 @@ void analyse_channel(const session::Channel& ch, std::size_t first, std::size_t 
     out.name = ch.name;
     out.quantity = ch.quantity;
     out.unit = ch.unit;
-    const std::span<const double> data(ch.values.data() + first, count);
+    // The kernels read the column where it lies (float32 or double), in double (column.hpp).
+    const Samples data = ch.values.samples().subspan(first, count);
     if (opt.histogram || (opt.statistics && opt.stats.sorted)) {  // sort once for both
         const std::vector<double> sorted = analysis::sorted_finite(data);
         if (opt.statistics) out.stats = analysis::compute_stats(data, sorted, opt.stats);
@@ -87,12 +88,12 @@ void analyse_channel(const session::Channel& ch, std::size_t first, std::size_t 
 }  // namespace
 
 analysis::Stationarity stationarity_of(const session::Session& s) {
-    std::vector<std::span<const double>> chans;
+    std::vector<Samples> chans;
     for (const auto& c : s.channels)
         if ((c.quantity == session::Quantity::AngularRate ||
              c.quantity == session::Quantity::SpecificForce) &&
             c.values.size() == s.time_s.size())
-            chans.emplace_back(c.values);
+            chans.push_back(c.values.samples());
     return analysis::find_stationary_range(s.time_s, chans);
 }
 
@@ -186,10 +187,10 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
     }
 
     // Stationary summary from the standard channels, over the same range.
-    auto span_of = [&](const char* name) -> std::span<const double> {
+    auto span_of = [&](const char* name) -> Samples {
         const auto* c = s.find(name);
         if (!c || c->values.size() < hi) return {};
-        return {c->values.data() + lo, hi - lo};
+        return c->values.samples().subspan(lo, hi - lo);
     };
     const auto ax = span_of("accel_x"), ay = span_of("accel_y"), az = span_of("accel_z");
     const auto mx = span_of("mag_x"), my = span_of("mag_y"), mz = span_of("mag_z");

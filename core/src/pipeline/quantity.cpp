@@ -76,9 +76,7 @@ void assign_quantity(session::Session& s, const std::vector<std::string>& channe
     for (auto* c : targets) {
         c->quantity = q;
         c->unit = si;
-        if (factor != 1.0)
-            for (auto& v : c->values)
-                v *= factor;
+        if (factor != 1.0) c->values.transform([factor](double v) { return v * factor; });
     }
 }
 

@@ -78,11 +78,11 @@ void SessionBuilder::reserve(std::size_t samples) {
     advise_huge_pages(time_.data(), time_.capacity() * sizeof(double));
     for (auto& c : channels_) {
         c.values.reserve(samples);
-        advise_huge_pages(c.values.data(), c.values.capacity() * sizeof(double));
+        advise_huge_pages(c.values.raw_data(), c.values.capacity() * c.values.element_size());
     }
 }
 
-std::size_t SessionBuilder::column(std::string_view name, bool fill) {
+std::size_t SessionBuilder::column(std::string_view name, bool fill, Column::Storage storage) {
     auto it = index_.find(std::string(name));
     if (it != index_.end()) return it->second;
     Channel c;
@@ -90,9 +90,10 @@ std::size_t SessionBuilder::column(std::string_view name, bool fill) {
     c.quantity = quantity_of(name);
     auto u = units_.find(c.name);
     c.unit = u != units_.end() ? u->second : default_unit(name, c.quantity);
+    c.values = Column(storage);
     if (fill) {
         c.values.reserve(std::max(reserve_, time_.capacity()));
-        advise_huge_pages(c.values.data(), c.values.capacity() * sizeof(double));
+        advise_huge_pages(c.values.raw_data(), c.values.capacity() * c.values.element_size());
         // Earlier rows lack this channel; the current row (already begun) too until set().
         c.values.assign(time_.size(), kNaN);
     }
@@ -120,12 +121,14 @@ void SessionBuilder::append(SessionBuilder&& other) {
         units_.emplace(name, unit);
     std::vector<char> filled(channels_.size() + other.channels_.size(), 0);
     for (auto& oc : other.channels_) {
-        const std::size_t col = column(oc.name);  // a new column starts with n0 NaNs
+        // A new column starts with n0 NaNs, stored as the other side's.
+        const std::size_t col = column(oc.name, true, oc.values.storage());
         auto& v = channels_[col].values;
-        if (v.empty() && n0 == 0 && v.capacity() < oc.values.size()) {
+        if (v.empty() && n0 == 0 && v.capacity() < oc.values.size() &&
+            v.storage() == oc.values.storage()) {
             v = std::move(oc.values);
         } else {
-            v.insert(v.end(), oc.values.begin(), oc.values.end());
+            v.append(oc.values);
         }
         filled[col] = 1;
     }
@@ -138,7 +141,7 @@ void SessionBuilder::append(SessionBuilder&& other) {
 void SessionBuilder::set(std::size_t col, double v) {
     auto& vals = channels_[col].values;
     // The row was begun by begin_row(): every column has time_.size() entries.
-    vals.back() = v;
+    vals.set(vals.size() - 1, v);
 }
 
 void SessionBuilder::begin_row(double time_s) {
@@ -153,7 +156,10 @@ void SessionBuilder::add(double time_s, const protocol::Sample& s) {
     // Column lookups by name are cached per call site: a sample sets up to ~30 channels.
     auto col = [&](Slot slot, const char* name) {
         auto& c = slots_[static_cast<std::size_t>(slot)];
-        if (c == kNoColumn) c = column(name);
+        if (c == kNoColumn) {
+            const bool exact = slot == Slot::Dt || slot == Slot::Status || slot == Slot::Count;
+            c = column(name, true, exact ? Column::Storage::F64 : sample_storage_);
+        }
         return c;
     };
     auto put3 = [&](Slot first, const char* x, const char* y, const char* z,
@@ -238,7 +244,7 @@ void warn_steps(LoadReport& report, std::uint64_t n, const std::string& what,
 }
 
 // check_time_base with the sensor's counter (see builder.hpp).
-void check_counter(const std::vector<double>& t, const std::vector<double>& c, double nominal,
+void check_counter(const std::vector<double>& t, const Column& c, double nominal,
                    LoadReport& report) {
     std::vector<std::size_t> gap_i, dup_i, back_i;
     std::uint64_t missing = 0, pauses = 0;
@@ -274,7 +280,7 @@ void check_counter(const std::vector<double>& t, const std::vector<double>& c, d
 }  // namespace
 
 double check_time_base(const std::vector<double>& t, double given_hz, LoadReport& report,
-                       const std::vector<double>* counts) {
+                       const Column* counts) {
     const std::size_t n = t.size();
     double rate = given_hz > 0 ? given_hz : 0.0;
     if (rate <= 0 && n >= 2) {
@@ -392,7 +398,7 @@ Session SessionBuilder::finish(LoadReport report) {
     return s;
 }
 
-const std::vector<double>* SessionBuilder::sensor_counts() const noexcept {
+const Column* SessionBuilder::sensor_counts() const noexcept {
     auto it = index_.find("count");
     if (it == index_.end()) return nullptr;
     const auto& v = channels_[it->second].values;

@@ -25,6 +25,7 @@ class RawAssembler {
     RawAssembler(std::string source, const RawOptions& opt)
         : source_(std::move(source)), opt_(opt) {
         report_.loader = "vectornav-raw";
+        b_.store_samples_as(Column::Storage::F32);  // the unit's own digits (builder.hpp)
     }
 
     void reserve(std::size_t bytes) { b_.reserve(bytes / 110 + 16); }

@@ -212,6 +212,7 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
             const std::size_t i = next_part.fetch_add(1);
             if (i >= parts || cancelled.load()) return;
             auto c = std::make_unique<Chunk>();
+            c->builder.store_samples_as(Column::Storage::F32);  // the unit's own digits
             c->builder.reserve(static_cast<std::size_t>((part_end(i) - points[i]) / 128 + 16));
             std::uint64_t seen = 0;
             c->scan = scan::scan_range(

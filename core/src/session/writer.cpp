@@ -85,11 +85,12 @@ void SessionWriter::open(const std::filesystem::path& path, const RecordingInfo&
     nlohmann::json meta = nlohmann::json::object();
     meta["format"] = "imuwb-session";
     meta["version"] = format::kVersion;
-    const auto wall = std::chrono::system_clock::now();
+    const auto wall = options.epoch_start ? std::chrono::system_clock::time_point{}
+                                          : std::chrono::system_clock::now();
     meta["start_utc"] = iso_utc(wall);
     meta["start_unix_ns"] =
         std::chrono::duration_cast<std::chrono::nanoseconds>(wall.time_since_epoch()).count();
-    meta["start_monotonic_ns"] = now_ns();
+    meta["start_monotonic_ns"] = options.epoch_start ? 0 : now_ns();
     meta["clock"] = "host-monotonic";
     meta["device"] = {{"model", info.device.model},
                       {"hardware_revision", info.device.hardware_revision},

@@ -1,11 +1,6 @@
 // Offline simulation into a session file (offline.hpp).
 #include "imuwb/sim/offline.hpp"
 
-#include <fstream>
-#include <sstream>
-
-#include "imuwb/session/format.hpp"
-
 namespace imuwb::sim {
 
 namespace fs = std::filesystem;
@@ -38,43 +33,6 @@ session::RecordingInfo recording_info(const VirtualVn100& dev) {
     return info;
 }
 
-namespace {
-
-// Replaces the writer's wall-clock fields by fixed values so that the file depends only on the
-// options, then renames `part` to `out`.
-void finish_file(const fs::path& part, const fs::path& out) {
-    std::string text;
-    {
-        std::ifstream in(part, std::ios::binary);
-        if (!in) throw std::runtime_error(part.string() + ": cannot reopen the written session");
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        text = ss.str();
-    }
-    const auto l1 = text.find('\n');
-    const auto l2 = l1 == std::string::npos ? l1 : text.find('\n', l1 + 1);
-    if (l2 == std::string::npos ||
-        text.compare(l1 + 1, session::format::kMetaPrefix.size(), session::format::kMetaPrefix))
-        throw std::runtime_error(part.string() + ": unexpected session header");
-    const std::size_t json_at = l1 + 1 + session::format::kMetaPrefix.size();
-    auto meta = nlohmann::json::parse(text.substr(json_at, l2 - json_at));
-    meta["start_utc"] = "1970-01-01T00:00:00.000Z";
-    meta["start_unix_ns"] = 0;
-    meta["start_monotonic_ns"] = 0;
-    const std::string new_meta = meta.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace);
-    {
-        std::ofstream o(part, std::ios::binary | std::ios::trunc);
-        o.write(text.data(), static_cast<std::streamsize>(json_at));
-        o.write(new_meta.data(), static_cast<std::streamsize>(new_meta.size()));
-        o.write(text.data() + l2, static_cast<std::streamsize>(text.size() - l2));
-        o.close();
-        if (!o) throw std::runtime_error(part.string() + ": cannot rewrite the session header");
-    }
-    fs::rename(part, out);
-}
-
-}  // namespace
-
 OfflineResult write_simulated_session(const fs::path& out, const SimOptions& opts,
                                       double duration_s, const ProgressFn& progress) {
     OfflineResult r;
@@ -87,6 +45,7 @@ OfflineResult write_simulated_session(const fs::path& out, const SimOptions& opt
         wo.sync = false;
         wo.flush_interval = std::chrono::milliseconds(200);
         wo.replace_existing = true;  // our own .part of an earlier, interrupted run
+        wo.epoch_start = true;       // the file depends only on the options
         w.open(part, recording_info(dev), wo);
         const auto total = static_cast<std::int64_t>(duration_s * 1e9 + 0.5);
         const std::int64_t step = 100'000'000;  // 0.1 s of simulated time per round
@@ -121,7 +80,7 @@ OfflineResult write_simulated_session(const fs::path& out, const SimOptions& opt
         }
         r.counters = dev.counters();
         w.close();
-        finish_file(part, out);
+        fs::rename(part, out);
         r.duration_s = duration_s;
         r.bytes = fs::file_size(out);
     } catch (const std::exception& e) {

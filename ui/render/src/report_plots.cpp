@@ -93,8 +93,8 @@ void series_section(Document& d, const session::Session& s, const pipeline::Anal
             p.title = q(c.name) + " over time";
             p.x.label = "time (s)";
             p.y.label = q(c.name + " (" + c.unit + ")");
-            auto ser = decimate_minmax(std::span(s.time_s).subspan(first, count_n),
-                                       std::span(ch->values).subspan(first, count_n),
+            const session::DoubleView v(ch->values, first, count_n);
+            auto ser = decimate_minmax(std::span(s.time_s).subspan(first, count_n), v.span(),
                                        o.time_series_buckets);
             ser.color = series_color(k % 3);
             ser.width_pt = 0.5;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "imuwb/common/progress.hpp"
+#include "imuwb/common/samples.hpp"
 
 namespace imuwb::analysis {
 
@@ -98,7 +99,7 @@ std::vector<std::int64_t> tau_factors(const TauGrid& grid, Estimator e, InputKin
 // neither identifies anything, the alpha of the previous tau (or of the first identified one;
 // white FM, 0, if none is) with alpha_known = false; edf by estimator_edf, interval by
 // confidence_interval at ci_level. Stable32's own tables agree (tests/data/stable32).
-AllanResult compute_allan(std::span<const double> data, const AllanOptions& options,
+AllanResult compute_allan(Samples data, const AllanOptions& options,
                           const ProgressFn& progress = {});
 
 // ---- Building blocks (used by compute_allan and the streaming view; exposed for tools/tests).
@@ -119,6 +120,6 @@ std::int64_t max_factor(Estimator e, std::int64_t n_phase, bool extend_to_n2) no
 // Phase points from the input: rate y -> x[0] = 0, x[k] = tau0 * sum_{i<k} (y[i] - mean(y))
 // (n + 1 points, summed in long double); phase -> x minus the line through its end points.
 // No validation (compute_allan checks for non-finite values first).
-std::vector<double> to_phase(std::span<const double> data, InputKind input, double tau0);
+std::vector<double> to_phase(Samples data, InputKind input, double tau0);
 
 }  // namespace imuwb::analysis

@@ -6,6 +6,7 @@
 #include <span>
 #include <string>
 #include <vector>
+#include "imuwb/common/samples.hpp"
 
 namespace imuwb::analysis {
 
@@ -20,7 +21,7 @@ struct Psd {
 // Welch's estimate with `segment` samples per segment (rounded down to a power of two, at most
 // the record). The mean of each segment is removed. Empty when the record has fewer than 16
 // samples or fs <= 0.
-Psd welch_psd(std::span<const double> x, double fs, std::size_t segment);
+Psd welch_psd(Samples x, double fs, std::size_t segment);
 
 struct SpectralPeak {
     bool checked = false;       // false: the record cannot resolve the frequency (see note)
@@ -37,6 +38,6 @@ struct SpectralPeak {
 // Looks for the peak of a sinusoid near `frequency_hz` (between half and twice it) in the
 // spectrum of `x`: the segment is chosen so that the frequency lies at least 8 bins up, with
 // at least 2 segments when the record allows.
-SpectralPeak check_sinusoid_in_spectrum(std::span<const double> x, double fs, double frequency_hz);
+SpectralPeak check_sinusoid_in_spectrum(Samples x, double fs, double frequency_hz);
 
 }  // namespace imuwb::analysis

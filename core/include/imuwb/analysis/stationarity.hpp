@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "imuwb/common/samples.hpp"
+
 namespace imuwb::analysis {
 
 struct StationarityOptions {
@@ -40,7 +42,7 @@ struct Stationarity {
 
 // `time` ascending, each of `channels` the same length (NaN samples are skipped).
 Stationarity find_stationary_range(std::span<const double> time,
-                                   const std::vector<std::span<const double>>& channels,
+                                   const std::vector<Samples>& channels,
                                    const StationarityOptions& options = {});
 
 }  // namespace imuwb::analysis

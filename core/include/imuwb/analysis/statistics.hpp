@@ -21,6 +21,8 @@
 
 #include <Eigen/Core>
 
+#include "imuwb/common/samples.hpp"
+
 namespace imuwb::analysis {
 
 struct ChannelStats {
@@ -71,17 +73,17 @@ struct StatsOptions {
 // Two passes over the data: min, max and a compensated mean; then the central moments from the
 // deviations (scaled by the largest deviation so that nothing overflows), with the mean corrected
 // by the mean deviation (the "corrected two-pass" algorithm).
-ChannelStats compute_stats(std::span<const double> data, const StatsOptions& options = {});
+ChannelStats compute_stats(Samples data, const StatsOptions& options = {});
 // The same, with the finite values of `data` already sorted (sorted_finite(data)), so that a
 // caller that also wants a histogram sorts once.
-ChannelStats compute_stats(std::span<const double> data, std::span<const double> sorted,
+ChannelStats compute_stats(Samples data, std::span<const double> sorted,
                            const StatsOptions& options = {});
 
 // Sample quantile (type 7) of already sorted finite data; p in [0, 1]. 0 for empty data.
 double quantile_sorted(std::span<const double> sorted, double p);
 
 // The finite values of `data`, sorted ascending.
-std::vector<double> sorted_finite(std::span<const double> data);
+std::vector<double> sorted_finite(Samples data);
 
 struct AndersonDarling {
     double statistic = 0.0;  // modified A*^2 = A^2 (1 + 0.75/n + 2.25/n^2)
@@ -177,8 +179,7 @@ struct StationarySummary {
 
 // Means over the samples whose three axes are all finite (the spans of one sensor must have the
 // same length; a shorter span limits the count). Either sensor may be absent (empty spans).
-StationarySummary stationary_summary(std::span<const double> ax, std::span<const double> ay,
-                                     std::span<const double> az, std::span<const double> mx,
-                                     std::span<const double> my, std::span<const double> mz);
+StationarySummary stationary_summary(Samples ax, Samples ay, Samples az, Samples mx, Samples my,
+                                     Samples mz);
 
 }  // namespace imuwb::analysis

@@ -7,6 +7,7 @@
 //  - chi-square confidence intervals and the chi-square quantile function.
 #include <cstdint>
 #include <span>
+#include "imuwb/common/samples.hpp"
 
 #include "imuwb/analysis/allan.hpp"
 
@@ -28,8 +29,7 @@ inline constexpr std::size_t kLag1MinPoints = 30;
 // Phase input: every m-th point of x, quadratic trend removed.
 // dmax = 2 for the Allan family (OADEV, ADEV, MDEV, TDEV, TOTDEV), 3 for Hadamard.
 // Needs >= 30 points after decimation, else {0, false}. Non-finite values give {0, false}.
-NoiseId identify_noise_lag1(std::span<const double> data, InputKind input, std::int64_t m,
-                            int dmax);
+NoiseId identify_noise_lag1(Samples data, InputKind input, std::int64_t m, int dmax);
 
 // Greenhall & Riley 2004 edf (the paper's "full" algorithm: exact sums up to Jmax = 100 terms,
 // the tabulated large-sum limits beyond).

@@ -18,6 +18,7 @@
 #include <span>
 #include <string>
 #include <vector>
+#include "imuwb/common/samples.hpp"
 
 #include "imuwb/analysis/allan.hpp"
 #include "imuwb/analysis/spectrum.hpp"
@@ -207,7 +208,7 @@ NoiseParams estimate_noise_from_rate(std::span<const double> rate, double tau0,
 
 // Looks for the fit's sinusoid (when it found one) in the spectrum of the rate it was read from
 // (analysis::check_sinusoid_in_spectrum) and records what it finds in fit.periodic.spectrum.
-void check_periodic_in_spectrum(NoiseParams& params, std::span<const double> rate, double tau0);
+void check_periodic_in_spectrum(NoiseParams& params, Samples rate, double tau0);
 
 // sigma^2 of the five-term model at tau; coefficients are the parameters in SI (Q, N, B, K, R).
 double model_avar(const std::array<double, kTermCount>& params, double tau) noexcept;

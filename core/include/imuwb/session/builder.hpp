@@ -11,6 +11,10 @@
 //   gyro_x..z rad/s, accel_x..z m/s^2, mag_x..z T, yaw/pitch/roll rad, temperature degC,
 //   pressure Pa; from add(): also lin_accel_x..z m/s^2, quat_w/x/y/z, delta_theta_x..z rad,
 //   delta_vel_x..z m/s, dt s, status, count (Quantity::Other) when the sample carries them.
+// Columns are double unless store_samples_as(Column::Storage::F32) was called: then what add()
+// sets is float32 (for the VectorNav loaders: an ASCII field has at most 7 significant digits, a
+// binary packet's floats are float32), except dt, status and count (a 32-bit counter does not fit
+// a float). add_row() and add_column() channels are always double (column.hpp).
 // add_row() names outside the standard set become Quantity::Other columns with the unit given by
 // set_unit() (or "").
 #include <array>
@@ -42,6 +46,8 @@ class SessionBuilder {
 
     // Capacity hint for all columns.
     void reserve(std::size_t samples);
+    // How add() stores the measurements it creates columns for (before the first add()).
+    void store_samples_as(Column::Storage s) noexcept { sample_storage_ = s; }
 
     // One decoded sample at `time_s` (any origin; finish() shifts to the first sample).
     void add(double time_s, const protocol::Sample& sample);
@@ -82,10 +88,11 @@ class SessionBuilder {
 
   private:
     // The channel of that name, created when new (filled with NaN for the rows so far unless
-    // `fill` is false: then it is left empty for add_column()).
-    std::size_t column(std::string_view name, bool fill = true);
+    // `fill` is false: then it is left empty for add_column()), stored as `storage`.
+    std::size_t column(std::string_view name, bool fill = true,
+                       Column::Storage storage = Column::Storage::F64);
     // The "count" channel (the sensor's ",T" counter) when every row has one, else nullptr.
-    const std::vector<double>* sensor_counts() const noexcept;
+    const Column* sensor_counts() const noexcept;
     void set(std::size_t col, double v);
     void begin_row(double time_s);
 
@@ -137,6 +144,7 @@ class SessionBuilder {
     std::unordered_map<std::string, std::string> units_;
     std::size_t reserve_ = 0;
     double given_rate_hz_ = 0.0;
+    Column::Storage sample_storage_ = Column::Storage::F64;
 };
 
 // The checks finish() runs, usable on any time column (seconds). Fills rate (if `given_hz` <= 0,
@@ -151,6 +159,6 @@ class SessionBuilder {
 // The arrival floor looks for no step this close (in samples) to either end of the record.
 inline constexpr std::size_t kArrivalFloorEdge = 8;
 double check_time_base(const std::vector<double>& time_s, double given_hz, LoadReport& report,
-                       const std::vector<double>* counts = nullptr);
+                       const Column* counts = nullptr);
 
 }  // namespace imuwb::session

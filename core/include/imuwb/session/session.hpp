@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "imuwb/session/column.hpp"
+
 namespace imuwb::session {
 
 enum class Quantity {
@@ -32,8 +34,8 @@ const char* si_unit(Quantity q) noexcept;
 struct Channel {
     std::string name;
     Quantity quantity = Quantity::Other;
-    std::string unit;            // SI unit of `values` (si_unit(quantity) unless Other)
-    std::vector<double> values;  // one per sample; NaN where a sample lacks this channel
+    std::string unit;  // SI unit of `values` (si_unit(quantity) unless Other)
+    Column values;     // one per sample; NaN where a sample lacks this channel (column.hpp)
 };
 
 struct DeviceInfo {

@@ -40,6 +40,10 @@ struct WriterOptions {
     // false: open() refuses a path that exists (nothing recorded is ever replaced unasked);
     // true: an existing file is truncated (the user said so: a dialog, `record --replace`).
     bool replace_existing = false;
+    // true: the header's start_utc, start_unix_ns and start_monotonic_ns are the epoch (0), so
+    // that the file depends only on what is written (the offline simulator's byte-identical
+    // sessions).
+    bool epoch_start = false;
 };
 
 struct WriterCounts {
