@@ -42,6 +42,9 @@ const char* const kSimulateUsage =
     "                     disconnect=AFTER:FOR (seconds of device time)\n"
     "  --crc16-code N     the register 30 SerialChecksum value this firmware takes as CRC-16:\n"
     "                     2 (VNPL, UM004; default) or 3 (VNSDK); the other is taken as 8-bit\n"
+    "  --binary REG       binary output 1 at power-up, as register 75's values: \"1,1,01,0521\"\n"
+    "                     is 800 Hz of TimeStartup, AngularRate, Accel, MagPres (with\n"
+    "                     --type OFF for binary alone)\n"
     "  --duration S       stop after S seconds (required with --out)\n"
     "  --out FILE         offline: write a session file instead of opening a pseudo-terminal\n";
 
@@ -65,7 +68,7 @@ void print_counters(std::ostream& out, const sim::SimCounters& c) {
 int cmd_simulate(const std::vector<std::string>& argv, Io& io) {
     const Args args(argv, {});
     args.allow_only({"link", "rate", "baud", "type", "profile", "seed", "noise", "faults",
-                     "crc16-code", "duration", "out"});
+                     "crc16-code", "duration", "out", "binary"});
     if (!args.positional().empty())
         throw std::invalid_argument("takes no positional arguments (got '" + args.positional()[0] +
                                     "')");
@@ -78,6 +81,7 @@ int cmd_simulate(const std::vector<std::string>& argv, Io& io) {
         opts.baud = static_cast<std::uint32_t>(*baud);
     }
     opts.async_type = args.value_or("type", "YMR");
+    if (auto b = args.value("binary")) opts.binary_outputs[0] = *b;
     if (auto s = args.number("seed")) {
         if (*s < 0 || *s != static_cast<double>(static_cast<std::uint64_t>(*s)))
             throw std::invalid_argument("--seed: expected a non-negative integer");

@@ -148,3 +148,41 @@ TEST(SimOffline, SampleSessionPathHonoursTheEnvironment) {
               prefix / "share/imu-workbench/samples" / kSampleSessionName);
     ::setenv("IMUWB_DATA_DIR", (imuwb::test::binary_dir() / "share/imu-workbench").c_str(), 1);
 }
+
+// A binary-only unit at power-up (register 75, async ASCII off): 800 Hz packets, stored as
+// float32 columns (their wire type), the rate the register's and no "configured for 40 Hz".
+TEST(SimOffline, BinaryOutputAtPowerUpIsTheSessionsRate) {
+    const fs::path dir = imuwb::test::scratch_dir("sim_offline_binary");
+    SimOptions o;
+    o.async_type = "OFF";
+    o.baud = 921600;                      // 800 packets of 58 bytes a second need more than 460800
+    o.binary_outputs[0] = "1,1,01,0521";  // TimeStartup, AngularRate, Accel, MagPres
+    const auto r = write_simulated_session(dir / "b.imuwb", o, 5.0);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(r.counters.binary_packets, 4000u);
+    EXPECT_EQ(r.counters.async_lines, 0u);
+    const auto loaded = imuwb::session::load_session(dir / "b.imuwb");
+    ASSERT_TRUE(loaded.ok()) << loaded.message;
+    const auto& s = loaded.session;
+    EXPECT_EQ(s.size(), 4000u);
+    EXPECT_EQ(s.rate_hz, 800.0);
+    for (const auto& w : s.report.warnings)
+        EXPECT_EQ(w.find("configured for"), std::string::npos) << w;
+    const auto* gx = s.find("gyro_x");
+    const auto* p = s.find("pressure");
+    ASSERT_TRUE(gx && p);
+    EXPECT_TRUE(gx->values.is_f32());
+    EXPECT_GT(p->values[0], 9e4);  // Pa, from the packet's kPa
+
+    SimOptions bad = o;
+    bad.binary_outputs[0] = "1,1,01";  // a group without its field mask
+    EXPECT_THROW(VirtualVn100{bad}, std::invalid_argument);
+    bad.binary_outputs[0] = "1,1,01,0521";
+    bad.baud = 9600;  // 800 x 58 bytes a second does not fit
+    try {
+        VirtualVn100 dev(bad);
+        ADD_FAILURE() << "9600 baud accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("binary"), std::string::npos) << e.what();
+    }
+}

@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "imuwb/protocol/registers.hpp"
 #include "imuwb/session/builder.hpp"
 #include "imuwb/session/decode.hpp"
 #include "record_scan.hpp"
@@ -24,7 +25,22 @@ void use_configured_rate(SessionBuilder& b, const nlohmann::json& meta, LoadRepo
     const auto* cfg = meta.contains("config") ? &meta["config"] : nullptr;
     if (!cfg || !cfg->is_object() || !cfg->contains("rate_hz") || !(*cfg)["rate_hz"].is_number())
         return;
-    const double configured = (*cfg)["rate_hz"].get<double>();
+    double configured = (*cfg)["rate_hz"].get<double>();
+    // ASCII output off and one binary output on: the samples are that output's (800 Hz over
+    // its rate divisor), not ADOF's.
+    if (cfg->value("async_type", std::string()) == "OFF" && cfg->contains("binary_outputs") &&
+        (*cfg)["binary_outputs"].is_array()) {
+        std::vector<double> rates;
+        for (const auto& out : (*cfg)["binary_outputs"]) {
+            protocol::BinaryOutputConfig c;
+            if (out.is_object() && out.contains("register") && out["register"].is_string() &&
+                protocol::parse_binary_output(out["register"].get<std::string>(), c) &&
+                c.async_mode != 0 && c.groups != 0 && c.rate_divisor != 0)
+                rates.push_back(c.rate_hz());
+        }
+        if (rates.size() != 1) return;  // none, or several streams in one session
+        configured = rates[0];
+    }
     if (!(configured > 0)) return;
     const double counted = b.counted_rate_hz();
     if (counted > 0 && std::fabs(counted / configured - 1.0) <= 0.02) {

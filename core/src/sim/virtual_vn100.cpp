@@ -67,11 +67,29 @@ VirtualVn100::Impl::Impl(SimOptions o)
     cur.ador = ador_of_type(opts.async_type);
     cur.adof = static_cast<std::uint32_t>(r);
     cur.baud = opts.baud;
+    for (std::size_t i = 0; i < 3; ++i) {
+        const std::string& v = opts.binary_outputs[i];
+        if (v.empty()) continue;
+        protocol::BinaryOutputConfig c;
+        std::string why;
+        if (!protocol::parse_binary_output(v, c, &why) || c.async_mode > 3 ||
+            (c.groups != 0 &&
+             protocol::encode_binary_packet(selection_of(c), protocol::Sample{}).empty()))
+            throw std::invalid_argument("binary output " + std::to_string(i + 1) + " '" + v +
+                                        "': not a register " + std::to_string(75 + i) +
+                                        " value (AsyncMode,RateDivisor,Groups,Fields...)" +
+                                        (why.empty() ? "" : ": " + why));
+        cur.binary[i] = c;
+    }
     if (!fits_baud(cur))
-        throw std::invalid_argument(opts.async_type + " at " + std::to_string(cur.adof) + " Hz (" +
-                                    std::to_string(async_line_bytes(cur.ador, cur.comm)) +
-                                    "-byte lines) does not fit " + std::to_string(opts.baud) +
-                                    " baud (10 bits per byte); choose a higher baud");
+        throw std::invalid_argument(
+            opts.async_type + " at " + std::to_string(cur.adof) + " Hz (" +
+            std::to_string(async_line_bytes(cur.ador, cur.comm)) + "-byte lines)" +
+            (cur.binary[0].groups || cur.binary[1].groups || cur.binary[2].groups
+                 ? std::string(" plus the binary outputs")
+                 : std::string()) +
+            " does not fit " + std::to_string(opts.baud) +
+            " baud (10 bits per byte); choose a higher baud");
     saved = cur;  // the power-up state is what the flash holds
     serial = protocol::format_hex(detail::mix_seed(opts.seed, 77), 16) +
              protocol::format_hex(detail::mix_seed(opts.seed, 78) & 0xFFFFFFFFu, 8);

@@ -19,6 +19,7 @@
 //     2048-byte output buffer is dropped (counters().over_budget);
 //   - firmware "2.1.0.0", hardware revision 4, model "VN-100T", a 24-hex-digit serial number
 //     derived from the seed.
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -63,6 +64,10 @@ struct SimOptions {
     // The register 30 SerialChecksum value this firmware takes as CRC-16: 2 (VNPL, UM004) or 3
     // (VNSDK); real firmware is unverified, so both exist here. The other value is taken as 8-bit.
     std::uint8_t crc16_serial_checksum = 2;
+    // Binary outputs 1-3 (registers 75-77) at power-up, as the register's values
+    // ("1,1,01,0521": serial port 1, 800 Hz, Common group with TimeStartup, AngularRate, Accel,
+    // MagPres); "" = off.
+    std::array<std::string, 3> binary_outputs{};
 };
 
 // The slowest standard baud, from `from` up (the VN-100's factory 115200 by default: host tools
