@@ -79,3 +79,37 @@ TEST(SortOnce, PresortedEntryPointsGiveTheSameStatisticsAndHistogram) {
     EXPECT_EQ(h1.lo, h2.lo);
     EXPECT_EQ(h1.width, h2.width);
 }
+
+// Float32 columns (session/column.hpp) sort as floats: the same order and values as std::sort,
+// and the statistics from the float-sorted copy equal those from a double-sorted one.
+TEST(SortedFinite, FloatSamplesSortAsFloatsWithTheSameStatistics) {
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::vector<float> v;
+    for (int i = 0; i < 60000; ++i)
+        v.push_back(static_cast<float>(g(rng) * std::pow(10.0, (i % 21) - 10)));
+    v.insert(v.end(),
+             {0.0f, -0.0f, std::numeric_limits<float>::denorm_min(),
+              -std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::max(),
+              std::numeric_limits<float>::lowest(), std::numeric_limits<float>::quiet_NaN(),
+              std::numeric_limits<float>::infinity()});
+    const std::vector<float> got = a::sorted_finite_f32(v);
+    std::vector<float> want;
+    for (float x : v)
+        if (std::isfinite(x)) want.push_back(x);
+    std::sort(want.begin(), want.end());
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < got.size(); ++i)
+        ASSERT_EQ(got[i], want[i]) << "index " << i;
+    const std::vector<float> small = a::sorted_finite_f32(std::vector<float>{2.0f, -1.0f, NAN});
+    EXPECT_EQ(small, (std::vector<float>{-1.0f, 2.0f}));
+
+    const std::vector<double> as_double(v.begin(), v.end());
+    const imuwb::Samples fs = std::span<const float>(v);
+    const auto from_float = a::compute_stats(fs, std::span<const float>(got), {});
+    const auto from_double = a::compute_stats(as_double, a::sorted_finite(as_double), {});
+    EXPECT_EQ(from_float.median, from_double.median);
+    EXPECT_EQ(from_float.q1, from_double.q1);
+    EXPECT_EQ(from_float.mean, from_double.mean);
+    EXPECT_EQ(from_float.stddev, from_double.stddev);
+}

@@ -142,3 +142,20 @@ TEST(SessionBuilder, FloatSamplesWhenAskedWithCountersExact) {
     ASSERT_TRUE(dx);
     EXPECT_FALSE(dx->values.is_f32());
 }
+
+// A quaternion computed from yaw/pitch/roll (ASCII YMR) is no column; one the unit sent is.
+TEST(SessionBuilder, DerivedQuaternionIsNotAColumnButASentOneIs) {
+    Sample s;
+    s.fields = field::Ypr | field::Quaternion | field::QuaternionDerived;
+    s.ypr_rad = {0.1, 0.2, 0.3};
+    SessionBuilder b;
+    b.add(0.0, s);
+    const Session derived = b.finish();
+    EXPECT_EQ(derived.find("quat_w"), nullptr);
+    EXPECT_NE(derived.find("yaw"), nullptr);
+    s.fields = field::Quaternion;  // binary: the unit's own quaternion
+    b.add(0.0, s);
+    const Session sent = b.finish();
+    EXPECT_NE(sent.find("quat_w"), nullptr);
+    EXPECT_NE(sent.find("yaw"), nullptr);  // the angles from it, as before
+}

@@ -27,7 +27,7 @@ std::size_t bin_index(double x, double lo, double w, std::size_t k) {
 
 // The grid step q when every value of `sorted` is min + k q for integers k (within rounding of
 // printed decimals), else 0. Needs at least one repeated gap; O(n).
-double grid_step(std::span<const double> sorted) {
+double grid_step(Samples sorted) {
     double q = std::numeric_limits<double>::infinity();
     std::size_t distinct = 1;
     for (std::size_t i = 1; i < sorted.size(); ++i) {
@@ -78,7 +78,7 @@ Histogram make_histogram(std::span<const double> data, const HistogramOptions& o
     return make_histogram_sorted(sorted, options);
 }
 
-Histogram make_histogram_sorted(std::span<const double> sorted, const HistogramOptions& options) {
+Histogram make_histogram_sorted(Samples sorted, const HistogramOptions& options) {
     Histogram h;
     h.count = sorted.size();
     if (sorted.empty()) {

@@ -29,7 +29,7 @@ struct CompensatedSum {
 
 }  // namespace
 
-double quantile_sorted(std::span<const double> sorted, double p) {
+double quantile_sorted(Samples sorted, double p) {
     if (sorted.empty()) return 0.0;
     p = std::clamp(p, 0.0, 1.0);
     const double h = p * static_cast<double>(sorted.size() - 1);
@@ -45,8 +45,7 @@ ChannelStats compute_stats(Samples data, const StatsOptions& options) {
     return compute_stats(data, sorted, options);
 }
 
-ChannelStats compute_stats(Samples data, std::span<const double> sorted,
-                           const StatsOptions& options) {
+ChannelStats compute_stats(Samples data, Samples sorted, const StatsOptions& options) {
     ChannelStats s;
     // Pass 1: counts, extremes, compensated mean.
     CompensatedSum sum;

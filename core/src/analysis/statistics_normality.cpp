@@ -44,17 +44,33 @@ double value_of(std::uint64_t k) noexcept {
     return x;
 }
 
-// LSD radix sort, 8 passes of 8 bits; a pass whose digit is the same for every key is skipped.
-// Returns where the sorted keys are (`keys` or `tmp`, by the number of passes that ran).
-const std::uint64_t* radix_sort(std::uint64_t* keys, std::uint64_t* tmp, std::size_t n) {
+std::uint32_t key_of(float x) noexcept {
+    std::uint32_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return (u >> 31) ? ~u : (u | (std::uint32_t{1} << 31));
+}
+
+float value_of(std::uint32_t k) noexcept {
+    const std::uint32_t u = (k >> 31) ? (k & ~(std::uint32_t{1} << 31)) : ~k;
+    float x;
+    std::memcpy(&x, &u, sizeof x);
+    return x;
+}
+
+// LSD radix sort, one pass of 8 bits per byte of the key; a pass whose digit is the same for
+// every key is skipped. Returns where the sorted keys are (`keys` or `tmp`, by the number of
+// passes that ran).
+template <class Key>
+const Key* radix_sort(Key* keys, Key* tmp, std::size_t n) {
+    constexpr std::size_t kDigits = sizeof(Key);
     if (n < 2) return keys;
-    std::array<std::array<std::size_t, 256>, 8> hist{};
+    std::array<std::array<std::size_t, 256>, kDigits> hist{};
     for (std::size_t i = 0; i < n; ++i) {
-        const std::uint64_t k = keys[i];
-        for (std::size_t d = 0; d < 8; ++d)
+        const Key k = keys[i];
+        for (std::size_t d = 0; d < kDigits; ++d)
             ++hist[d][(k >> (8 * d)) & 0xFF];
     }
-    for (std::size_t d = 0; d < 8; ++d) {
+    for (std::size_t d = 0; d < kDigits; ++d) {
         auto& h = hist[d];
         if (h[(keys[0] >> (8 * d)) & 0xFF] == n) continue;  // every key has this digit
         std::size_t pos = 0;
@@ -64,12 +80,41 @@ const std::uint64_t* radix_sort(std::uint64_t* keys, std::uint64_t* tmp, std::si
             pos += cnt;
         }
         for (std::size_t i = 0; i < n; ++i) {
-            const std::uint64_t k = keys[i];
+            const Key k = keys[i];
             tmp[h[(k >> (8 * d)) & 0xFF]++] = k;
         }
         std::swap(keys, tmp);
     }
     return keys;
+}
+
+// The finite values of `data`, sorted, as Value (the keys' own width).
+template <class Value, class Key, class In>
+std::vector<Value> sorted_finite_of(const In& data) {
+    std::vector<Value> v;
+    if (data.size() < 4096) {
+        v.reserve(data.size());
+        for (std::size_t i = 0; i < data.size(); ++i)
+            if (std::isfinite(data[i])) v.push_back(static_cast<Value>(data[i]));
+        std::sort(v.begin(), v.end());
+        return v;
+    }
+    HugeArray<Key> a(data.size()), b(data.size());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < data.size(); ++i)
+        if (std::isfinite(data[i])) a[n++] = key_of(static_cast<Value>(data[i]));
+    const Key* sorted = radix_sort(a.data(), b.data(), n);
+    // The scratch that does not hold the result goes before the result is made: at most two
+    // arrays of the data's size live at once, not three (a day at 200 Hz: 277 MB less a channel).
+    if (sorted == a.data())
+        b = HugeArray<Key>();
+    else
+        a = HugeArray<Key>();
+    v.reserve(n);
+    advise_huge_pages(v.data(), v.capacity() * sizeof(Value));
+    for (std::size_t i = 0; i < n; ++i)
+        v.push_back(value_of(sorted[i]));
+    return v;
 }
 
 }  // namespace
@@ -78,34 +123,14 @@ const std::uint64_t* radix_sort(std::uint64_t* keys, std::uint64_t* tmp, std::si
 // 620-760 ms; this radix sort on huge-page scratch 110-160 ms. On 4 KiB pages the radix sort
 // lost: its scratch arrays' page faults cost more than the sort (see common/huge_pages.hpp).
 std::vector<double> sorted_finite(Samples data) {
-    std::vector<double> v;
-    if (data.size() < 4096) {
-        v.reserve(data.size());
-        for (double x : data)
-            if (std::isfinite(x)) v.push_back(x);
-        std::sort(v.begin(), v.end());
-        return v;
-    }
-    HugeArray<std::uint64_t> a(data.size()), b(data.size());
-    std::size_t n = 0;
-    for (double x : data)
-        if (std::isfinite(x)) a[n++] = key_of(x);
-    const std::uint64_t* sorted = radix_sort(a.data(), b.data(), n);
-    // The scratch that does not hold the result goes before the result is made: at most two
-    // arrays of the data's size live at once, not three (a day at 200 Hz: 277 MB less a channel).
-    if (sorted == a.data())
-        b = HugeArray<std::uint64_t>();
-    else
-        a = HugeArray<std::uint64_t>();
-    v.reserve(n);
-    advise_huge_pages(v.data(), v.capacity() * sizeof(double));
-    for (std::size_t i = 0; i < n; ++i)
-        v.push_back(value_of(sorted[i]));
-    return v;
+    return sorted_finite_of<double, std::uint64_t>(data);
 }
 
-AndersonDarling anderson_darling_normal(std::span<const double> sorted, double mean,
-                                        double stddev) {
+std::vector<float> sorted_finite_f32(std::span<const float> data) {
+    return sorted_finite_of<float, std::uint32_t>(data);
+}
+
+AndersonDarling anderson_darling_normal(Samples sorted, double mean, double stddev) {
     const std::size_t n = sorted.size();
     if (n < 8 || !(stddev > 0.0) || !std::isfinite(stddev)) return {0.0, 1.0};
     // A^2 = -n - (1/n) sum_{i=1}^{n} (2i - 1) [ln F(x_i) + ln(1 - F(x_{n+1-i}))]

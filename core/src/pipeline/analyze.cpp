@@ -65,7 +65,17 @@ void analyse_channel(const session::Channel& ch, std::size_t first, std::size_t 
     // The kernels read the column where it lies (float32 or double), in double (column.hpp).
     const Samples data = ch.values.samples().subspan(first, count);
     if (opt.histogram || (opt.statistics && opt.stats.sorted)) {  // sort once for both
-        const std::vector<double> sorted = analysis::sorted_finite(data);
+        // Float samples sort as floats: half the memory, and each reads back exactly.
+        std::vector<float> sorted_f;
+        std::vector<double> sorted_d;
+        Samples sorted;
+        if (data.is_f32()) {
+            sorted_f = analysis::sorted_finite_f32(data.f32());
+            sorted = std::span<const float>(sorted_f);
+        } else {
+            sorted_d = analysis::sorted_finite(data);
+            sorted = sorted_d;
+        }
         if (opt.statistics) out.stats = analysis::compute_stats(data, sorted, opt.stats);
         if (opt.histogram) out.histogram = analysis::make_histogram_sorted(sorted, opt.hist);
     } else if (opt.statistics) {

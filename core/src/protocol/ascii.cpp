@@ -283,7 +283,7 @@ void finalize(const Layout& layout, Sample& out) {
     // Attitude in both forms.
     if (out.has(field::Ypr) && !out.has(field::Quaternion)) {
         out.quat = quat_from_ypr(out.ypr_rad);
-        out.fields |= field::Quaternion;
+        out.fields |= field::Quaternion | field::QuaternionDerived;
     } else if (out.has(field::Quaternion) && !out.has(field::Ypr)) {
         out.ypr_rad = ypr_from_quat(out.quat);
         out.fields |= field::Ypr;

@@ -176,7 +176,9 @@ void SessionBuilder::add(double time_s, const protocol::Sample& s) {
     } else if (s.has(f::Quaternion)) {
         put3(Slot::Yaw, "yaw", "pitch", "roll", protocol::ypr_from_quat(s.quat));
     }
-    if (s.has(f::Quaternion)) {
+    // A quaternion the unit sent is a column; one computed from yaw/pitch/roll is not (it says
+    // nothing the angles do not, and would be 4 more columns of a day's session).
+    if (s.has(f::Quaternion) && !s.has(f::QuaternionDerived)) {
         set(col(Slot::QW, "quat_w"), s.quat.w());
         set(col(Slot::QX, "quat_x"), s.quat.x());
         set(col(Slot::QY, "quat_y"), s.quat.y());

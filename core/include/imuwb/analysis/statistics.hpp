@@ -76,14 +76,15 @@ struct StatsOptions {
 ChannelStats compute_stats(Samples data, const StatsOptions& options = {});
 // The same, with the finite values of `data` already sorted (sorted_finite(data)), so that a
 // caller that also wants a histogram sorts once.
-ChannelStats compute_stats(Samples data, std::span<const double> sorted,
-                           const StatsOptions& options = {});
+ChannelStats compute_stats(Samples data, Samples sorted, const StatsOptions& options = {});
 
 // Sample quantile (type 7) of already sorted finite data; p in [0, 1]. 0 for empty data.
-double quantile_sorted(std::span<const double> sorted, double p);
+double quantile_sorted(Samples sorted, double p);
 
 // The finite values of `data`, sorted ascending.
 std::vector<double> sorted_finite(Samples data);
+// The same for float32 samples, kept as floats (half the memory; each reads back exactly).
+std::vector<float> sorted_finite_f32(std::span<const float> data);
 
 struct AndersonDarling {
     double statistic = 0.0;  // modified A*^2 = A^2 (1 + 0.75/n + 2.25/n^2)
@@ -92,7 +93,7 @@ struct AndersonDarling {
 
 // Anderson-Darling test of normality with the mean and standard deviation estimated from the
 // same data. `sorted` ascending and finite, stddev > 0; {0, 1} when sorted.size() < 8.
-AndersonDarling anderson_darling_normal(std::span<const double> sorted, double mean, double stddev);
+AndersonDarling anderson_darling_normal(Samples sorted, double mean, double stddev);
 
 // ---------------------------------------------------------------------------------------------
 // Histogram
@@ -144,8 +145,7 @@ struct Histogram {
 // data c: one bin of width max(|c| * 1e-6, 1e-12) centred on c. Empty data: no bins.
 Histogram make_histogram(std::span<const double> data, const HistogramOptions& options = {});
 // The same from already sorted finite values (sorted_finite(data)).
-Histogram make_histogram_sorted(std::span<const double> sorted,
-                                const HistogramOptions& options = {});
+Histogram make_histogram_sorted(Samples sorted, const HistogramOptions& options = {});
 
 // Freedman-Diaconis bin width 2 IQR / cbrt(n) (exposed for tests and UI hints).
 double freedman_diaconis_width(double iqr, std::size_t n);

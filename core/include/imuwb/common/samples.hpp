@@ -22,6 +22,15 @@ class Samples {
     double operator[](std::size_t i) const noexcept {
         return f_ ? static_cast<double>(f_[i]) : d_[i];
     }
+    double front() const noexcept { return (*this)[0]; }
+    double back() const noexcept { return (*this)[n_ - 1]; }
+    // The storage: f32() is empty for double samples, f64() for float ones.
+    std::span<const float> f32() const noexcept {
+        return f_ ? std::span<const float>(f_, n_) : std::span<const float>();
+    }
+    std::span<const double> f64() const noexcept {
+        return f_ ? std::span<const double>() : std::span<const double>(d_, n_);
+    }
     Samples subspan(std::size_t first, std::size_t n) const noexcept {
         Samples s;
         if (first > n_) first = n_;

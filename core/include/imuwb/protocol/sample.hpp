@@ -55,6 +55,8 @@ inline constexpr std::uint32_t Status = 1u << 11;         // the optional ",Sxxx
 inline constexpr std::uint32_t Count = 1u << 12;          // the optional ",Tnnnn" field
 inline constexpr std::uint32_t TimeStartup = 1u << 13;    // binary: ns since power-up
 inline constexpr std::uint32_t Uncompensated = 1u << 14;  // IMU message: values not compensated
+// The quaternion was computed from yaw/pitch/roll (an ASCII YPR/YMR/... message), not sent.
+inline constexpr std::uint32_t QuaternionDerived = 1u << 15;
 }  // namespace field
 
 struct Sample {

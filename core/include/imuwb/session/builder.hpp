@@ -9,7 +9,8 @@
 //
 // Channels (created on first use, NaN for earlier and missing samples):
 //   gyro_x..z rad/s, accel_x..z m/s^2, mag_x..z T, yaw/pitch/roll rad, temperature degC,
-//   pressure Pa; from add(): also lin_accel_x..z m/s^2, quat_w/x/y/z, delta_theta_x..z rad,
+//   pressure Pa; from add(): also lin_accel_x..z m/s^2, quat_w/x/y/z (a quaternion the unit
+//   sent, not one computed from yaw/pitch/roll), delta_theta_x..z rad,
 //   delta_vel_x..z m/s, dt s, status, count (Quantity::Other) when the sample carries them.
 // Columns are double unless store_samples_as(Column::Storage::F32) was called: then what add()
 // sets is float32 (for the VectorNav loaders: an ASCII field has at most 7 significant digits, a
