@@ -25,3 +25,11 @@ foreach(src ${bench_srcs})
   add_test(NAME bench_lists.${target_name} COMMAND ${stem} --benchmark_list_tests)
   set_tests_properties(bench_lists.${target_name} PROPERTIES LABELS bench TIMEOUT 60)
 endforeach()
+
+# tests/bench/day.sh on a short record: the script and the workstation's --timings keep working
+# (the day-long figures themselves are run by hand: docs/benchmarks.md).
+add_test(NAME bench_day_script
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/bench/day.sh ${CMAKE_BINARY_DIR} --seconds 20 --gui
+                 --dir ${CMAKE_BINARY_DIR}/test-scratch/bench_day)
+set_tests_properties(bench_day_script PROPERTIES LABELS bench TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "imu-workbench: analysed after")
