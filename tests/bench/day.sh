@@ -51,7 +51,7 @@ echo "machine: $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB, $(uname
 if [ ! -f "$file" ]; then
   measure "simulate ${seconds} s" "$imuwb" simulate --duration "$seconds" "${sim[@]}" --out "$file"
 fi
-echo "file: $file, $(stat -c %s "$file") bytes"
+echo "file: $file, $(stat -L -c %s "$file") bytes"
 measure "floor: cat" cat "$file"
 measure "imuwb info" "$imuwb" info "$file"
 measure "imuwb analyze" "$imuwb" analyze "$file"

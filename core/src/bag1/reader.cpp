@@ -179,7 +179,7 @@ void push_sample(std::vector<session::NamedValue>& row, const Extracted& e) {
         row.push_back({"pitch", s.ypr_rad.y()});
         row.push_back({"roll", s.ypr_rad.z()});
     }
-    if (s.has(Quaternion) && e.from_raw) {
+    if (s.has(Quaternion) && !s.has(QuaternionDerived) && e.from_raw) {  // sent, not computed
         row.push_back({"quat_w", s.quat.w()});
         row.push_back({"quat_x", s.quat.x()});
         row.push_back({"quat_y", s.quat.y()});

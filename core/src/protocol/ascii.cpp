@@ -382,6 +382,21 @@ const char* plain_decimal(const char* p, const PaddedFields& f, double& out) noe
     return stop;
 }
 
+// The optional ",Sxxxx" / ",Tnnnn" trailers after the fields, at most two (the fast paths).
+bool fast_trailers(const char* p, const char* end, Sample& out) {
+    for (int trailers = 0; p != end; ++trailers) {
+        if (trailers == 2 || *p != ',') return false;
+        ++p;
+        const void* hit = std::memchr(p, ',', static_cast<std::size_t>(end - p));
+        const char* stop = hit ? static_cast<const char*>(hit) : end;
+        const std::string_view tok(p, static_cast<std::size_t>(stop - p));
+        if (tok.empty() || (tok[0] != 'S' && tok[0] != 'T')) return false;
+        if (!parse_trailer(tok, 0, out, nullptr)) return false;
+        p = stop;
+    }
+    return true;
+}
+
 // The fast path for well-formed lines: one pass, plain decimals, no tokenising. Returns false
 // on anything unusual (the caller then resets and runs parse_fields_checked for the verdict).
 bool parse_fields_fast(const Layout& layout, std::string_view text, Sample& out) {
@@ -403,16 +418,7 @@ bool parse_fields_fast(const Layout& layout, std::string_view text, Sample& out)
         }
         store(s, v, out);
     }
-    for (int trailers = 0; p != end; ++trailers) {
-        if (trailers == 2 || *p != ',') return false;
-        ++p;
-        const void* hit = std::memchr(p, ',', static_cast<std::size_t>(end - p));
-        const char* stop = hit ? static_cast<const char*>(hit) : end;
-        const std::string_view tok(p, static_cast<std::size_t>(stop - p));
-        if (tok.empty() || (tok[0] != 'S' && tok[0] != 'T')) return false;
-        if (!parse_trailer(tok, 0, out, nullptr)) return false;
-        p = stop;
-    }
+    if (!fast_trailers(p, end, out)) return false;
     finalize(layout, out);
     return true;
 }
@@ -434,16 +440,7 @@ bool fields_ok_fast(const Layout& layout, std::string_view text, Sample& out) {
         p = check_decimal(p, f.padded);
         if (!p || (p != end && *p != ',')) return false;
     }
-    for (int trailers = 0; p != end; ++trailers) {
-        if (trailers == 2 || *p != ',') return false;
-        ++p;
-        const void* hit = std::memchr(p, ',', static_cast<std::size_t>(end - p));
-        const char* stop = hit ? static_cast<const char*>(hit) : end;
-        const std::string_view tok(p, static_cast<std::size_t>(stop - p));
-        if (tok.empty() || (tok[0] != 'S' && tok[0] != 'T')) return false;
-        if (!parse_trailer(tok, 0, out, nullptr)) return false;
-        p = stop;
-    }
+    if (!fast_trailers(p, end, out)) return false;
     return true;
 }
 
