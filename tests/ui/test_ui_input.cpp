@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <QAbstractSpinBox>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QScrollArea>
 #include <QScrollBar>
@@ -168,9 +169,33 @@ TEST(UserInput, OpeningFileAfterFileWhilePlotsAreZoomedNeverReadsTheOldSession) 
                     << name << " " << p->objectName().toStdString() << ": tick step " << step;
             }
         }
-        // A VN-100's field (about 50 uT) reads in microtesla, not 0.000047 T.
+        // A VN-100's field (about 50 uT) reads in microtesla, not 0.000047 T; with each axis
+        // drawn about its mean (the default), its noise reads in nanotesla and the legend names
+        // the mean.
         if (auto* mag = w.overview()->plot(Group::Mag); mag->traceCount() > 0) {
+            auto* offsets = w.findChild<QCheckBox*>(QStringLiteral("overviewRemoveOffsets"));
+            ASSERT_TRUE(offsets && offsets->isChecked()) << name;
+            EXPECT_TRUE(mag->offsetsRemoved()) << name;
+            const QString legend = mag->series(0)->name();  // "mag_x - 47.12 uT" (SI prefix)
+            EXPECT_TRUE(legend.contains(QStringLiteral(" \u2212 ")) ||
+                        legend.contains(QStringLiteral(" + ")))
+                << name << ": " << legend.toStdString();
+            // The largest |value| the y axis spans, in the plot's unit (its SI prefix undone).
+            const auto extent = [mag] {
+                const QString p = mag->shownPrefix();
+                const double f = p == QStringLiteral("n")           ? 1e-9
+                                 : p == QString::fromUtf8("\u00b5") ? 1e-6
+                                 : p == QStringLiteral("m")         ? 1e-3
+                                                                    : 1.0;
+                return std::max(std::abs(mag->yAxis()->min()), std::abs(mag->yAxis()->max())) * f;
+            };
+            const double about_mean = extent();
+            QTest::mouseClick(offsets, Qt::LeftButton);  // off: the field itself
+            EXPECT_FALSE(mag->offsetsRemoved()) << name;
             EXPECT_EQ(mag->shownPrefix(), QString::fromUtf8("\u00b5")) << name;
+            EXPECT_LT(about_mean, extent()) << name;     // the noise about the mean is smaller
+            QTest::mouseClick(offsets, Qt::LeftButton);  // on again for the rest
+            EXPECT_TRUE(mag->offsetsRemoved()) << name;
         }
         EXPECT_TRUE(same_span(plots)) << name << " after opening";
         click_every_tab(w);

@@ -92,11 +92,21 @@ Decimator::Decimator(std::span<const double> time, Samples values)
     block_max_.assign(blocks, -kInf);
     block_imin_.assign(blocks, 0);
     block_imax_.assign(blocks, 0);
+    long double sum = 0.0L;
+    std::size_t finite = 0;
     for (std::size_t b = 0; b < blocks; ++b) {
         const std::size_t i0 = b * kBlock, i1 = std::min(values_.size(), i0 + kBlock);
         block_imin_[b] = block_imax_[b] = i0;
         scan(values_, i0, i1, block_min_[b], block_max_[b], block_imin_[b], block_imax_[b]);
+        double s = 0.0;  // a block's sum in double, the blocks' in long double
+        for (std::size_t i = i0; i < i1; ++i)
+            if (const double v = values_[i]; std::isfinite(v)) {
+                s += v;
+                ++finite;
+            }
+        sum += s;
     }
+    if (finite) mean_ = static_cast<double>(sum / static_cast<long double>(finite));
 }
 
 void Decimator::min_max(std::size_t i0, std::size_t i1, double& lo, double& hi, std::size_t& ilo,

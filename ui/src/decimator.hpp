@@ -4,6 +4,7 @@
 // line drawn through the points looks like the full-resolution trace. A min/max pyramid over
 // blocks of samples keeps each redraw O(pixels * block) instead of O(samples).
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -24,6 +25,8 @@ class Decimator {
     Decimator(std::span<const double> time, Samples values);
 
     std::size_t size() const noexcept { return time_.size(); }
+    // Mean of the finite values (NaN when there is none): the offset a plot can remove.
+    double mean() const noexcept { return mean_; }
     // Points for [t0, t1] over `pixels` columns (at most 4 per column, plus the samples just
     // outside the range so that the line reaches the edges). `scale` multiplies every value
     // (unit conversion for display).
@@ -40,6 +43,7 @@ class Decimator {
     Samples values_;
     std::vector<double> block_min_, block_max_;
     std::vector<std::size_t> block_imin_, block_imax_;
+    double mean_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The same per-column rule for a small in-memory buffer (the live view): decimates `y` sampled at

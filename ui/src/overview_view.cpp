@@ -1,5 +1,6 @@
 #include "overview_view.hpp"
 
+#include <QCheckBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -34,6 +35,17 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
         top->addWidget(new QLabel(group_title(g)));
         top->addWidget(combo);
     }
+    offsets_ = new QCheckBox(tr("&Offsets removed"));
+    offsets_->setObjectName(QStringLiteral("overviewRemoveOffsets"));
+    offsets_->setToolTip(
+        tr("Draw each axis about its own mean (named in the legend), so that "
+           "the noise of every axis shows on one scale"));
+    offsets_->setChecked(true);
+    connect(offsets_, &QCheckBox::toggled, this, [this](bool on) {
+        for (auto& [g, p] : plots_)
+            p->setOffsetsRemoved(on);
+    });
+    top->addWidget(offsets_);
     top->addStretch();
     from_ = new QDoubleSpinBox;
     from_->setObjectName(QStringLiteral("selectionFrom"));
@@ -61,13 +73,16 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
     stationary_->setEnabled(false);
     stationary_->setToolTip(tr("The longest part of the record with no disturbed window"));
     connect(stationary_, &QPushButton::clicked, this, &OverviewView::selectStationary);
-    top->addWidget(new QLabel(tr("Analyse from")));
-    top->addWidget(from_);
-    top->addWidget(new QLabel(tr("to")));
-    top->addWidget(to_);
-    top->addWidget(visible);
-    top->addWidget(all);
-    top->addWidget(stationary_);
+    // The analysis range on a row of its own: the window stays narrow (1280 and 1024 px).
+    auto* range_row = new QHBoxLayout;
+    range_row->addWidget(new QLabel(tr("Analyse from")));
+    range_row->addWidget(from_);
+    range_row->addWidget(new QLabel(tr("to")));
+    range_row->addWidget(to_);
+    range_row->addWidget(visible);
+    range_row->addWidget(all);
+    range_row->addWidget(stationary_);
+    range_row->addStretch();
 
     auto* plots = new QWidget;
     auto* plots_layout = new QVBoxLayout(plots);
@@ -75,6 +90,7 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
     for (Group g : kGroups) {
         auto* p = new TimeSeriesPlot(group_title(g));
         p->setObjectName(QStringLiteral("overviewPlot%1").arg(static_cast<int>(g)));
+        p->setOffsetsRemoved(offsets_->isChecked());
         connect(p, &TimeSeriesPlot::visibleRangeChanged, this, &OverviewView::syncRange);
         connect(p, &TimeSeriesPlot::rangeDragged, this, &OverviewView::setSelection);
         plots_[g] = p;
@@ -119,6 +135,7 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
 
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(top);
+    layout->addLayout(range_row);
     layout->addWidget(split, 1);
 }
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QPushButton>
@@ -57,6 +58,7 @@ class OverviewView : public QWidget {
     QDoubleSpinBox* from_ = nullptr;
     QDoubleSpinBox* to_ = nullptr;
     QPushButton* stationary_ = nullptr;
+    QCheckBox* offsets_ = nullptr;  // the time plots draw each axis about its mean
     QComboBox* hist_channel_ = nullptr;
     HistogramPlot* hist_ = nullptr;
     QTableWidget* table_ = nullptr;

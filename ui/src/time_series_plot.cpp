@@ -8,6 +8,7 @@
 #include <QPainter>
 
 #include "imuwb/common/axis_ticks.hpp"
+#include "imuwb/noise/units.hpp"
 
 namespace imuwb::ui {
 
@@ -58,6 +59,7 @@ void TimeSeriesPlot::setTraces(std::vector<Trace> traces, double t0, double t1) 
         series_.append(s);
     }
     refreshing_ = false;
+    applyOffsets();
     full0_ = t0;
     full1_ = t1 > t0 ? t1 : t0 + 1.0;
     setVisibleRange(full0_, full1_);
@@ -68,7 +70,33 @@ void TimeSeriesPlot::setUnit(const QString& unit, double scale) {
     scale_ = scale;
     unit_ = unit;
     y_->setTitleText(unit);
+    applyOffsets();
     refresh();
+}
+
+void TimeSeriesPlot::setOffsetsRemoved(bool on) {
+    offsets_removed_ = on;
+    applyOffsets();
+    refresh();
+}
+
+void TimeSeriesPlot::applyOffsets() {
+    for (std::size_t i = 0; i < traces_.size(); ++i) {
+        Trace& t = traces_[i];
+        const double m = t.data.mean();
+        t.offset = offsets_removed_ && std::isfinite(m) ? m : 0.0;
+        QString name = t.name;
+        if (t.offset != 0.0) {
+            const double shown = t.offset * scale_;
+            const ticks::Prefix p = ticks::prefix_for(std::abs(shown));  // 47e-6 T: 47 uT
+            name +=
+                (shown < 0 ? QStringLiteral(" + ") : QStringLiteral(" \u2212 ")) +
+                QString::fromStdString(noise::format_number(std::abs(shown) * p.factor, 4)) +
+                (unit_.isEmpty() ? QString()
+                                 : QStringLiteral(" ") + QString::fromStdString(p.display) + unit_);
+        }
+        if (auto* s = series_.value(static_cast<qsizetype>(i))) s->setName(name);
+    }
 }
 
 void apply_ticks(QValueAxis* axis, double lo, double hi, int target) {
@@ -119,6 +147,8 @@ qsizetype TimeSeriesPlot::refresh() {
     for (const auto& tr : traces_) {
         double a = 0, b = 0;
         if (tr.data.range(t0, t1, a, b)) {
+            a -= tr.offset;
+            b -= tr.offset;
             lo = std::min(lo, std::min(a * scale_, b * scale_));
             hi = std::max(hi, std::max(a * scale_, b * scale_));
         }
@@ -130,10 +160,15 @@ qsizetype TimeSeriesPlot::refresh() {
     for (std::size_t i = 0; i < traces_.size(); ++i) {
         // Min and max of every pixel column: the extremes are kept, half the points of 4/column.
         QList<QPointF> pts = traces_[i].data.points(t0, t1, pixels, k, true);
+        if (const double off = traces_[i].offset * k; off != 0.0)
+            for (QPointF& p : pts)
+                p.ry() -= off;
         drawn += pts.size();
         series_[static_cast<qsizetype>(i)]->replace(pts);
     }
-    y_->setTitleText(unit_.isEmpty() ? QString() : QString::fromStdString(prefix.display) + unit_);
+    const QString delta = offsets_removed_ ? QStringLiteral("\u0394 ") : QString();
+    y_->setTitleText(unit_.isEmpty() ? QString()
+                                     : delta + QString::fromStdString(prefix.display) + unit_);
     shown_prefix_ = QString::fromStdString(prefix.display);
     if (lo <= hi) {
         lo *= prefix.factor;

@@ -27,10 +27,15 @@ class TimeSeriesPlot : public PlotView {
         // Whatever owns the columns `data` views (the loaded session): a plot keeps its traces'
         // data alive, so that no signal reaching it during a session swap reads freed memory.
         std::shared_ptr<const void> owner;
+        double offset = 0.0;  // subtracted before display (SI units): setOffsetsRemoved
     };
     // Replaces every trace; the full range becomes [t0, t1].
     void setTraces(std::vector<Trace> traces, double t0, double t1);
     void setUnit(const QString& unit, double scale);
+    // Each trace drawn about its own mean (named in its legend entry, "accel_z + 9.785 m/s²"),
+    // so that three axes of very different offsets each show their noise on one y scale.
+    void setOffsetsRemoved(bool on);
+    bool offsetsRemoved() const { return offsets_removed_; }
     void setSelection(double t0, double t1);  // shaded band; t1 <= t0 hides it
     void setVisibleRange(double t0, double t1);
     void resetZoom() override;
@@ -73,6 +78,8 @@ class TimeSeriesPlot : public PlotView {
     QString unit_;
     QString shown_prefix_;
     bool refreshing_ = false;
+    bool offsets_removed_ = false;
+    void applyOffsets();  // trace offsets and legend names from offsets_removed_, scale_, unit_
     // A Shift-drag in progress: where it started and where it is, in seconds.
     std::optional<double> drag0_;
     double drag1_ = 0.0;
