@@ -355,7 +355,8 @@ bool parse_fields_checked(const Layout& layout, std::string_view text, Sample& o
 struct PaddedFields {
     explicit PaddedFields(std::string_view text) noexcept {
         if (text.size() <= kMaxLineLength) {
-            std::memcpy(buf.data(), text.data(), text.size());
+            // (an empty view may hold a null pointer, which memcpy may not be given)
+            if (!text.empty()) std::memcpy(buf.data(), text.data(), text.size());
             std::memset(buf.data() + text.size(), 0, kPad);
             begin = buf.data();
             end = begin + text.size();
