@@ -1,7 +1,9 @@
 // bench-libs: imuwb_ui
-// The overview of a loaded 5-hour 200 Hz session (3.6 million samples per channel, gyro, accel
-// and mag, 9 channels): each zoom or pan step re-decimates every plot for its width (min/max
-// pyramid) and repaints the page. Target (issue "Analyse a session"): every redraw < 50 ms.
+// The overview of a loaded 200 Hz session (gyro, accel and mag, 9 channels), 5 hours in double
+// columns and a whole day in float32 columns (17.28 million samples per channel, as a VectorNav
+// ASCII day loads): each zoom or pan step re-decimates every plot for its width (min/max
+// pyramid) and repaints the page. Targets: every redraw < 50 ms (issue "Analyse a session");
+// zoom and pan p99 under 16 ms on the day (issue 15, item 4).
 // Prints the median, 99th percentile and maximum of the redraw time.
 #include <algorithm>
 #include <cmath>
@@ -33,10 +35,10 @@ QApplication& app() {
     return a;
 }
 
-std::shared_ptr<const imuwb::session::Session> five_hours_200hz() {
+std::shared_ptr<const imuwb::session::Session> session_200hz(std::size_t hours, bool f32) {
     using imuwb::session::Quantity;
     constexpr double kRate = 200.0;
-    constexpr std::size_t kN = 5 * 3600 * 200;
+    const std::size_t kN = hours * 3600 * 200;
     auto s = std::make_shared<imuwb::session::Session>();
     s->rate_hz = kRate;
     s->time_s.resize(kN);
@@ -66,21 +68,23 @@ std::shared_ptr<const imuwb::session::Session> five_hours_200hz() {
         for (auto& v : vals)
             v = d(rng);
         c.values = std::move(vals);
+        if (f32) c.values.set_storage(imuwb::session::Column::Storage::F32);
         s->channels.push_back(std::move(c));
     }
     return s;
 }
 
-void BM_OverviewZoomPan5h200Hz(benchmark::State& state) {
+void zoom_pan(benchmark::State& state,
+              const std::shared_ptr<const imuwb::session::Session>& session, const char* what,
+              double target_ms) {
     app();
-    static const auto session = five_hours_200hz();
     imuwb::ui::OverviewView view;
     view.resize(1600, 1000);
     view.show();
     view.setSession(session);
     auto* plot = view.plot(imuwb::ui::Group::Gyro);
     const double full = session->duration_s();
-    std::vector<double> ms, cpu;
+    std::vector<double> ms, cpu, update_ms;
     int step = 0;
     for (auto _ : state) {
         // Alternate: the whole record, zoomed in by factors of 4 around the middle, panned.
@@ -91,7 +95,8 @@ void BM_OverviewZoomPan5h200Hz(benchmark::State& state) {
         t.start();
         const double c0 = thread_cpu_ms();
         plot->setVisibleRange(t0, t0 + width);  // every linked plot follows and re-decimates
-        const QPixmap frame = view.grab();      // and the whole page is painted
+        update_ms.push_back(static_cast<double>(t.nsecsElapsed()) * 1e-6);
+        const QPixmap frame = view.grab();  // and the whole page is painted
         benchmark::DoNotOptimize(frame);
         ms.push_back(static_cast<double>(t.nsecsElapsed()) * 1e-6);
         cpu.push_back(thread_cpu_ms() - c0);
@@ -99,21 +104,35 @@ void BM_OverviewZoomPan5h200Hz(benchmark::State& state) {
     }
     std::sort(ms.begin(), ms.end());
     std::sort(cpu.begin(), cpu.end());
+    std::sort(update_ms.begin(), update_ms.end());
     const auto q99 = [](const std::vector<double>& v) {
         return v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
     };
     const double p99 = q99(ms);
     state.counters["p99_cpu_ms"] = q99(cpu);
     state.counters["median_ms"] = ms[ms.size() / 2];
+    state.counters["update_median_ms"] = update_ms[update_ms.size() / 2];
     state.counters["p99_ms"] = p99;
     state.counters["max_ms"] = ms.back();
     std::printf(
-        "overview zoom/pan redraw, 5 h at 200 Hz (%zu samples x 9 channels), %zu redraws: "
+        "overview zoom/pan redraw, %s (%zu samples x 9 channels), %zu redraws: "
         "wall median %.1f ms, p99 %.1f ms, max %.1f ms; GUI-thread CPU median %.1f ms, "
-        "p99 %.1f ms (target < 50 ms)\n",
-        session->size(), ms.size(), ms[ms.size() / 2], p99, ms.back(), cpu[cpu.size() / 2],
-        q99(cpu));
+        "p99 %.1f ms (target < %.0f ms); of the median, %.1f ms re-decimating and updating the "
+        "series, the rest painting\n",
+        what, session->size(), ms.size(), ms[ms.size() / 2], p99, ms.back(), cpu[cpu.size() / 2],
+        q99(cpu), target_ms, update_ms[update_ms.size() / 2]);
+}
+
+void BM_OverviewZoomPan5h200Hz(benchmark::State& state) {
+    static const auto session = session_200hz(5, false);
+    zoom_pan(state, session, "5 h at 200 Hz, double columns", 50.0);
 }
 BENCHMARK(BM_OverviewZoomPan5h200Hz)->Iterations(60)->Unit(benchmark::kMillisecond);
+
+void BM_OverviewZoomPanDay200Hz(benchmark::State& state) {
+    static const auto session = session_200hz(24, true);
+    zoom_pan(state, session, "24 h at 200 Hz, float32 columns", 16.0);
+}
+BENCHMARK(BM_OverviewZoomPanDay200Hz)->Iterations(120)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,11 +1,14 @@
 // An offscreen screenshot of each main view of the real window (Live against the Simulated
 // VN-100, Overview, Allan and Parameters of a real recording, Calibration of a simulated tumble).
 // Written to IMUWB_SCREENSHOT_DIR when set (docs/screenshots/ is made that way), else to the test's
-// scratch folder; each image must have the window's size and not be blank.
+// scratch folder; each image must have the window's size and not be blank, and at 1280x720 and
+// 1600x1000, light and dark, every chart passes a reviewer's checks (no elided text, no "-0",
+// round ticks) and the Overview's stacked plots line up.
 #include <cstdlib>
 #include <filesystem>
 
 #include <QAction>
+#include <QChartView>
 #include <QImage>
 
 #include <gtest/gtest.h>
@@ -92,6 +95,32 @@ TEST(Screenshots, EachMainViewRendersOffscreen) {
                 ASSERT_TRUE(img.save(QString::fromStdString((more / name).string())));
                 EXPECT_EQ(img.size(), size) << name;
                 EXPECT_GT(colours(img), 20) << name << " looks blank";
+                // Every chart of the page as a reviewer reads it: nothing elided, no "-0",
+                // round ticks (the texts the charts' scenes hold, as drawn).
+                for (const QChartView* chart : v.page->findChildren<QChartView*>()) {
+                    if (!chart->isVisible()) continue;
+                    // The charts follow the theme (they stayed white in the dark one).
+                    const int back = chart->chart()->backgroundBrush().color().lightness();
+                    const int fore = chart->chart()->titleBrush().color().lightness();
+                    if (night)
+                        EXPECT_TRUE(back < 80 && fore > 170) << name << ", " << back << "/" << fore;
+                    else
+                        EXPECT_TRUE(back > 200 && fore < 90) << name << ", " << back << "/" << fore;
+                    for (const auto& f : imuwb::test::chart_label_faults(*chart))
+                        ADD_FAILURE() << name << ", " << chart->objectName().toStdString() << " ("
+                                      << chart->chart()->title().toStdString() << "): " << f;
+                }
+                if (v.page == w.overview()) {  // the stacked plots' x axes line up
+                    std::vector<QRectF> areas;
+                    for (const auto* p : w.overview()->plots())
+                        if (const auto* ts = dynamic_cast<const imuwb::ui::TimeSeriesPlot*>(p))
+                            areas.push_back(ts->chart()->plotArea());
+                    ASSERT_GE(areas.size(), 2u) << name;
+                    for (const QRectF& a : areas) {
+                        EXPECT_NEAR(a.left(), areas.front().left(), 1.0) << name;
+                        EXPECT_NEAR(a.right(), areas.front().right(), 1.0) << name;
+                    }
+                }
                 if (v.page == w.allan()) {
                     const auto& rects = w.allan()->plot()->labelRects();
                     EXPECT_FALSE(rects.empty()) << name;

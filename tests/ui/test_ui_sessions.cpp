@@ -11,6 +11,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
+#include <QLogValueAxis>
 #include <QPushButton>
 #include <QTableWidget>
 
@@ -207,6 +208,24 @@ TEST(SessionAnalysis, SelectedRangeIsWhatTheAllanAndTableUse) {
     }
     EXPECT_TRUE(plot->pointText(0, 0).contains(QStringLiteral("tau")));
     EXPECT_TRUE(plot->pointText(0, 0).contains(QStringLiteral("noise type")));
+    // The whole curve spans several decades: Qt's decade labels alone. Zoomed to less than two
+    // decades on each axis, 2 and 5 of each decade are labelled too (issue 11: a zoom left "1"
+    // and "10"), in the decade labels' formats.
+    EXPECT_TRUE(plot->minorLabels(Qt::Horizontal).isEmpty());
+    auto* lx = qobject_cast<QLogValueAxis*>(plot->chart()->axes(Qt::Horizontal).front());
+    auto* ly = qobject_cast<QLogValueAxis*>(plot->chart()->axes(Qt::Vertical).front());
+    ASSERT_TRUE(lx && ly);
+    lx->setRange(1.5, 40.0);
+    ly->setRange(2.1e-4, 9e-4);
+    (void)plot->grab();
+    EXPECT_EQ(plot->minorLabels(Qt::Horizontal),
+              QStringList({QStringLiteral("2"), QStringLiteral("5"), QStringLiteral("20")}));
+    EXPECT_EQ(plot->minorLabels(Qt::Vertical), QStringList({QStringLiteral("5.0e-04")}));
+    ly->setRange(1.5e-4, 9e-4);
+    (void)plot->grab();
+    EXPECT_EQ(plot->minorLabels(Qt::Vertical),
+              QStringList({QStringLiteral("2.0e-04"), QStringLiteral("5.0e-04")}));
+    plot->resetZoom();
     // Each asymptote is drawn solid only over the span it was read from.
     for (const auto& s : plot->asymptoteSpans()) {
         const auto* c = r->find(s.channel);

@@ -1,6 +1,7 @@
 // The workstation's pure parts: the display decimator keeps every extreme, the display units are
 // the core's conversions, and the table writers write what the table holds.
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -45,6 +46,67 @@ TEST(Decimator, KeepsASingleSpikeAmongAMillionSamples) {
     EXPECT_EQ(b, 25.0);
     ASSERT_TRUE(d.range(3000.0, 4000.0, a, b));
     EXPECT_EQ(a, -30.0);
+}
+
+// The min/max pyramid (levels of 256, 2048, ... samples) against a plain scan: the range of any
+// span is exact, and a zoomed-out view (columns snapped to block edges) still draws the span's
+// extremes, in time order, with at most 2 points a column.
+TEST(Decimator, PyramidAgreesWithAPlainScanOnRandomSpans) {
+    const std::size_t n = 3'000'000;  // 11719 blocks: five levels
+    std::vector<double> t(n);
+    std::vector<float> y(n);
+    std::uint64_t s = 0x9e3779b97f4a7c15ULL;
+    auto next = [&] {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        return static_cast<double>(s >> 11) * 0x1p-53;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        t[i] = static_cast<double>(i) * 0.005;
+        y[i] = static_cast<float>(next() - 0.5);
+    }
+    for (int k = 0; k < 40; ++k)  // spikes of either sign at random places
+        y[static_cast<std::size_t>(next() * (n - 1))] =
+            static_cast<float>((k % 2 ? 1 : -1) * (2 + k));
+    y[1234567] = std::numeric_limits<float>::quiet_NaN();
+    const Decimator d(t, imuwb::Samples(std::span<const float>(y)));
+    for (int trial = 0; trial < 200; ++trial) {
+        double a = next() * t.back(), b = next() * t.back();
+        if (a > b) std::swap(a, b);
+        if (trial % 4 == 0) b = std::min(t.back(), a + 3.0);  // short spans too
+        const auto i0 = static_cast<std::size_t>(std::ceil(a / 0.005 - 1e-9));
+        const auto i1 = std::min(n - 1, static_cast<std::size_t>(std::floor(b / 0.005 + 1e-9)));
+        double lo = INFINITY, hi = -INFINITY;
+        for (std::size_t i = i0; i <= i1; ++i)
+            if (std::isfinite(y[i])) {
+                lo = std::min(lo, static_cast<double>(y[i]));
+                hi = std::max(hi, static_cast<double>(y[i]));
+            }
+        double rlo = 0, rhi = 0;
+        ASSERT_TRUE(d.range(a, b, rlo, rhi)) << trial;
+        ASSERT_EQ(rlo, lo) << trial << " [" << a << ", " << b << "]";
+        ASSERT_EQ(rhi, hi) << trial << " [" << a << ", " << b << "]";
+        const int pixels = 700;
+        const auto pts = d.points(a, b, pixels, 1.0, true);
+        ASSERT_LE(pts.size(), 4 * pixels + 2) << trial;  // every sample, when they are few
+        // What is drawn also holds the one sample each side that makes the line reach the edges.
+        for (const std::size_t e : {i0 > 0 ? i0 - 1 : i0, std::min(n - 1, i1 + 1)})
+            if (std::isfinite(y[e])) {
+                lo = std::min(lo, static_cast<double>(y[e]));
+                hi = std::max(hi, static_cast<double>(y[e]));
+            }
+        double plo = INFINITY, phi = -INFINITY;
+        for (qsizetype k = 0; k < pts.size(); ++k) {
+            if (k) {
+                ASSERT_LE(pts[k - 1].x(), pts[k].x()) << trial;
+            }
+            plo = std::min(plo, pts[k].y());
+            phi = std::max(phi, pts[k].y());
+        }
+        ASSERT_EQ(plo, lo) << trial << " [" << a << ", " << b << "]";
+        ASSERT_EQ(phi, hi) << trial << " [" << a << ", " << b << "]";
+    }
 }
 
 TEST(Decimator, ZoomedInShowsEverySampleAndReachesTheEdges) {

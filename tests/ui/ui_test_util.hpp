@@ -3,11 +3,19 @@
 // threads through the event loop (QTest::qWaitFor), and settings kept out of the user's.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 #include <QApplication>
+#include <QGraphicsScene>
+#include <QGraphicsTextItem>
+#include <QGraphicsView>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTest>
@@ -40,6 +48,68 @@ inline QApplication& ui_app() {
 // Runs the event loop until `done` or `timeout_ms`; returns done().
 inline bool wait_for(const std::function<bool()>& done, int timeout_ms) {
     return QTest::qWaitFor(done, timeout_ms);
+}
+
+// Every text a chart shows (axis labels, titles, legend entries are QGraphicsTextItems of its
+// scene), with the item it belongs to (an axis groups its labels) and where it is drawn.
+struct ChartText {
+    QString text;
+    const QGraphicsItem* owner = nullptr;
+    QRectF rect;
+};
+inline std::vector<ChartText> chart_texts(const QGraphicsView& view) {
+    std::vector<ChartText> out;
+    if (!view.scene()) return out;
+    for (const QGraphicsItem* item : view.scene()->items()) {
+        const auto* t = dynamic_cast<const QGraphicsTextItem*>(item);
+        if (!t || !t->isVisible()) continue;
+        const QString text = t->toPlainText().trimmed();
+        if (!text.isEmpty()) out.push_back({text, t->parentItem(), t->sceneBoundingRect()});
+    }
+    return out;
+}
+
+// What a reviewer checks on a chart as drawn: no text cut short ("Acceleromete...", a tick that
+// reads "..."), no "-0" tick, and every axis' numeric labels round: equal steps of 1, 2 or 5 x
+// 10^k (at most 2 significant digits of step), or the decades of a log axis. Returns the faults.
+inline std::vector<std::string> chart_label_faults(const QGraphicsView& view) {
+    std::vector<std::string> faults;
+    std::map<const QGraphicsItem*, std::vector<double>> axes;
+    static const QRegularExpression minus_zero(QStringLiteral("^-0(\\.0*)?(e[-+]?0+)?$"));
+    for (const ChartText& t : chart_texts(view)) {
+        const std::string s = t.text.toStdString();
+        if (t.text.contains(QStringLiteral("...")) || t.text.contains(QChar(0x2026)))
+            faults.push_back("elided: '" + s + "'");
+        QString n = t.text;
+        n.replace(QChar(0x2212), QLatin1Char('-'));
+        if (minus_zero.match(n).hasMatch()) faults.push_back("minus zero: '" + s + "'");
+        bool ok = false;
+        const double v = n.toDouble(&ok);
+        if (ok && t.owner) axes[t.owner].push_back(v);
+    }
+    for (auto& [owner, values] : axes) {
+        std::sort(values.begin(), values.end());
+        values.erase(std::unique(values.begin(), values.end()), values.end());
+        if (values.size() < 3) continue;
+        std::string all;
+        for (double v : values)
+            all += (all.empty() ? "" : " ") + std::to_string(v);
+        const bool decades = values.front() > 0 && [&] {
+            for (std::size_t i = 1; i < values.size(); ++i)
+                if (std::abs(values[i] / values[i - 1] - 10.0) > 1e-6) return false;
+            return true;
+        }();
+        if (decades) continue;
+        const double step = values[1] - values[0];
+        bool even = step > 0;
+        for (std::size_t i = 2; i < values.size() && even; ++i)
+            even = std::abs((values[i] - values[i - 1]) - step) <= 1e-6 * step;
+        const double mantissa = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+        const bool round = std::abs(mantissa - 1) < 1e-6 || std::abs(mantissa - 2) < 1e-6 ||
+                           std::abs(mantissa - 5) < 1e-6;
+        if (!even || !round) faults.push_back("ticks not round: " + all);
+    }
+    return faults;
 }
 
 }  // namespace imuwb::test

@@ -14,6 +14,7 @@
 #include <QPainter>
 #include <QToolTip>
 
+#include "imuwb/common/axis_ticks.hpp"
 #include "imuwb/noise/units.hpp"
 
 namespace imuwb::ui {
@@ -327,8 +328,39 @@ void AllanPlot::addAsymptotes(const Curve& c, double tau_lo, double tau_hi) {
     readoff->attachAxis(y_);
 }
 
+void AllanPlot::paintMinorLabels(QPainter& painter) {
+    // Beside the axis like Qt's own decade labels, in their font, colour and format.
+    minor_x_.clear();
+    minor_y_.clear();
+    const QRectF area = chart()->plotArea();
+    painter.save();
+    painter.setClipping(false);
+    for (QLogValueAxis* axis : {x_, y_}) {
+        const ticks::Log t = ticks::logarithmic(axis->min(), axis->max());
+        if (!t.label_minor) continue;
+        const bool horizontal = axis == x_;
+        const QFont font = axis->labelsFont();
+        const QFontMetricsF fm(font);
+        painter.setFont(font);
+        painter.setPen(QPen(axis->labelsBrush(), 1.0));
+        for (double v : t.minor) {
+            const QString text = QString::asprintf(horizontal ? "%g" : "%.1e", v);
+            const QPointF at = chart()->mapToPosition(
+                horizontal ? QPointF(v, y_->min()) : QPointF(x_->min(), v), curves_.front().points);
+            const double w = fm.horizontalAdvance(text), h = fm.height();
+            // Qt puts the labels a tick length (5 px) and a margin beyond the axis line.
+            const QRectF r = horizontal ? QRectF(at.x() - w / 2, area.bottom() + 6, w, h)
+                                        : QRectF(area.left() - 8 - w, at.y() - h / 2, w, h);
+            painter.drawText(r, Qt::AlignCenter, text);
+            (horizontal ? minor_x_ : minor_y_).append(text);
+        }
+    }
+    painter.restore();
+}
+
 void AllanPlot::paintOverlay(QPainter& painter) {
     if (curves_.empty()) return;
+    paintMinorLabels(painter);
     const QRectF area = chart()->plotArea();
     painter.setClipRect(area);
     // Where the fitted model does not explain the curve: a light band over the span, named.

@@ -33,6 +33,11 @@ class AllanPlot : public PlotView {
     // Where the last paint put the term labels (device coordinates): never overlapping.
     const std::vector<QRectF>& labelRects() const { return label_rects_; }
     int periodicCount() const { return periodic_; }
+    // The labels the last paint added at 2 and 5 of each decade, on an axis that shows fewer
+    // than two decades (Qt's log axis labels the decades only: a zoom left "1" and "10").
+    const QStringList& minorLabels(Qt::Orientation o) const {
+        return o == Qt::Horizontal ? minor_x_ : minor_y_;
+    }
     // The fitted model's own curves (one per channel with a fit) and the tau spans where the
     // model does not explain its curve (shaded; noise::ModelAdequacy).
     int modelCurveCount() const { return models_; }
@@ -76,6 +81,8 @@ class AllanPlot : public PlotView {
     std::vector<Curve> curves_;
     std::vector<Label> labels_;
     mutable std::vector<QRectF> label_rects_;  // where the last paint put them
+    QStringList minor_x_, minor_y_;
+    void paintMinorLabels(QPainter& painter);
     QLogValueAxis* x_ = nullptr;
     QLogValueAxis* y_ = nullptr;
     QString unit_;

@@ -1,9 +1,11 @@
 #pragma once
 // Display decimation of a long time series: for every pixel column of the visible time range the
 // first, minimum, maximum and last sample (in time order), so that spikes are never lost and a
-// line drawn through the points looks like the full-resolution trace. A min/max pyramid over
-// blocks of samples keeps each redraw O(pixels * block) instead of O(samples).
+// line drawn through the points looks like the full-resolution trace. A min/max pyramid (levels
+// of blocks of 256, 2048, 16384, ... samples, built once) keeps each redraw O(pixels * levels)
+// instead of O(samples): a zoom or pan on a day-long record reads a few thousand blocks.
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <vector>
@@ -17,7 +19,8 @@ namespace imuwb::ui {
 
 class Decimator {
   public:
-    static constexpr std::size_t kBlock = 256;
+    static constexpr std::size_t kBlock = 256;  // samples in a block of the first level
+    static constexpr std::size_t kFanout = 8;   // blocks of a level in one of the next
 
     Decimator() = default;
     // `time` ascending (seconds), `values` the same length (NaN where a sample is missing).
@@ -36,13 +39,22 @@ class Decimator {
     bool range(double t0, double t1, double& lo, double& hi) const;
 
   private:
+    // Exact minimum and maximum of samples [i0, i1) and where they are.
     void min_max(std::size_t i0, std::size_t i1, double& lo, double& hi, std::size_t& ilo,
                  std::size_t& ihi) const;
+    // The same over blocks [b0, b1) of `level`.
+    void blocks_min_max(std::size_t level, std::size_t b0, std::size_t b1, double& lo, double& hi,
+                        std::size_t& ilo, std::size_t& ihi) const;
 
+    struct Level {
+        std::size_t block = 0;  // samples per block
+        std::vector<double> min, max;
+        std::vector<std::uint32_t> imin, imax;  // sample indices of the extremes
+    };
     std::span<const double> time_;
     Samples values_;
-    std::vector<double> block_min_, block_max_;
-    std::vector<std::size_t> block_imin_, block_imax_;
+    std::vector<Level> levels_;
+    std::vector<double> block_time_;  // the time of each first-level block's first sample
     double mean_ = std::numeric_limits<double>::quiet_NaN();
 };
 

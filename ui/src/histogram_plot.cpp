@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include <QChart>
+#include <QFontMetricsF>
+#include <QLegend>
 
 #include "imuwb/noise/units.hpp"
 
@@ -39,7 +41,34 @@ HistogramPlot::HistogramPlot(QWidget* parent) : PlotView(parent) {
 void HistogramPlot::clear() {
     bars_->clear();
     normal_->clear();
+    title_parts_.clear();
     chart()->setTitle({});
+}
+
+void HistogramPlot::setCompact(bool on) {
+    chart()->legend()->setVisible(!on);
+    y_->setTitleVisible(!on);
+    setToolTip(on ? tr("Samples per bin (outline) and the fitted normal curve (red)") : QString());
+}
+
+void HistogramPlot::resizeEvent(QResizeEvent* event) {
+    PlotView::resizeEvent(event);
+    layoutTitle();
+}
+
+void HistogramPlot::layoutTitle() {
+    // Greedy: each part on the current line while the line fits, else on a new line.
+    const QFontMetricsF fm(chart()->titleFont());
+    const double room = std::max(60.0, width() - 24.0);
+    QStringList lines;
+    for (const QString& part : title_parts_) {
+        const QString joined = lines.isEmpty() ? part : lines.back() + QStringLiteral(", ") + part;
+        if (!lines.isEmpty() && fm.horizontalAdvance(joined) <= room)
+            lines.back() = joined;
+        else
+            lines.append(part);
+    }
+    chart()->setTitle(lines.join(QStringLiteral("<br>")));
 }
 
 void HistogramPlot::setHistogram(const QString& name, const analysis::Histogram& h,
@@ -94,12 +123,14 @@ void HistogramPlot::setHistogram(const QString& name, const analysis::Histogram&
     }
     x_->setTitleText(unit);
     const auto f = [](double v) { return QString::fromStdString(noise::format_number(v, 5)); };
-    chart()->setTitle(tr("%1: mean %2, std %3, min %4, max %5 %6 (%7 bins, %8)")
-                          .arg(name, f(st.mean * scale), f(st.stddev * std::abs(scale)),
-                               f(std::min(st.min * scale, st.max * scale)),
-                               f(std::max(st.min * scale, st.max * scale)), unit)
-                          .arg(h.bins())
-                          .arg(QString::fromLatin1(analysis::to_string(h.rule))));
+    title_parts_ = {
+        tr("%1 (%2)").arg(name, unit),
+        tr("mean %1").arg(f(st.mean * scale)),
+        tr("std %1").arg(f(st.stddev * std::abs(scale))),
+        tr("min %1").arg(f(std::min(st.min * scale, st.max * scale))),
+        tr("max %1").arg(f(std::max(st.min * scale, st.max * scale))),
+        tr("%1 bins (%2)").arg(h.bins()).arg(QString::fromLatin1(analysis::to_string(h.rule)))};
+    layoutTitle();
 }
 
 }  // namespace imuwb::ui

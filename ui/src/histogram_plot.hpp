@@ -1,7 +1,10 @@
 #pragma once
 // A histogram (bars as a step outline) with the fitted normal curve and the mean, std, min and
-// max in the title. Used by the overview (from the analysis report) and the live view.
+// max in the title. Used by the overview (from the analysis report) and the live view. The title
+// reflows into as many lines as the plot's width needs (nothing is cut short); a compact plot
+// (the live view's narrow column) leaves out the legend and the count axis' title.
 #include <QLineSeries>
+#include <QStringList>
 #include <QValueAxis>
 
 #include "imuwb/analysis/statistics.hpp"
@@ -19,8 +22,14 @@ class HistogramPlot : public PlotView {
     void clear();
     QLineSeries* bars() const { return bars_; }
     QLineSeries* normal() const { return normal_; }
+    void setCompact(bool on);
+
+  protected:
+    void resizeEvent(QResizeEvent* event) override;
 
   private:
+    void layoutTitle();
+    QStringList title_parts_;  // joined with ", " into lines that fit the width
     QLineSeries* bars_ = nullptr;
     QLineSeries* normal_ = nullptr;
     QValueAxis* x_ = nullptr;

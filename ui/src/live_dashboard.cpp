@@ -8,6 +8,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QScrollArea>
 #include <QSplitter>
 #include <QVBoxLayout>
 
@@ -102,6 +103,8 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
     pl->addLayout(bar);
     pl->addLayout(grid, 1);
 
+    // The histograms and the statistics scroll in their column rather than squeeze below what
+    // their labels need (at 1280x720 every tick read "..." and the titles were cut).
     auto* side = new QWidget;
     auto* sl = new QVBoxLayout(side);
     sl->setContentsMargins(0, 0, 0, 0);
@@ -113,7 +116,8 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
     for (int i = 0; i < 3; ++i) {
         hist_[i] = new HistogramPlot;
         hist_[i]->setObjectName(QStringLiteral("liveHistogram%1").arg(i));
-        hist_[i]->setMinimumHeight(150);
+        hist_[i]->setCompact(true);
+        hist_[i]->setMinimumHeight(210);
         sl->addWidget(hist_[i], 1);
     }
     table_ = new QTableWidget(static_cast<int>(LiveBuffer::kChannels), 6);
@@ -123,14 +127,23 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
     table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table_->verticalHeader()->hide();
+    table_->setMinimumHeight(260);
     sl->addWidget(table_, 1);
+    auto* side_scroll = new QScrollArea;
+    side_scroll->setObjectName(QStringLiteral("liveSideScroll"));
+    side_scroll->setWidgetResizable(true);
+    side_scroll->setFrameShape(QFrame::NoFrame);
+    side_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    side_scroll->setWidget(side);
+    side_scroll->setMinimumWidth(280);
 
     auto* split = new QSplitter(Qt::Horizontal);
     split->setObjectName(QStringLiteral("liveDashboardSplitter"));
     split->addWidget(plots_widget);
-    split->addWidget(side);
+    split->addWidget(side_scroll);
     split->setStretchFactor(0, 3);
-    split->setStretchFactor(1, 1);
+    split->setStretchFactor(1, 2);
+    split->setSizes({600, 360});
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(split);
@@ -185,15 +198,20 @@ qsizetype LiveDashboard::render(const LiveBuffer& buffer) {
             drawn += pts.size();
             gp.series[i]->replace(pts);
         }
-        gp.x->setRange(std::max(0.0, t0), std::max(t1, windowSeconds()));
+        // Round ticks by the shared rules, set before each range (Qt lays the axis out in it).
+        const double x0 = std::max(0.0, t0), x1 = std::max(t1, windowSeconds());
+        const QRectF area = gp.view->chart()->plotArea();
+        apply_ticks(gp.x, x0, x1, tick_target(area.width(), Qt::Horizontal, 6));
+        gp.x->setRange(x0, x1);
+        double y0 = -gp.range->value(), y1 = gp.range->value();
         if (autoscale_->isChecked()) {
-            if (lo <= hi) {
-                const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(std::abs(hi) * 0.01, 1e-9);
-                gp.y->setRange(lo - pad, hi + pad);
-            }
-        } else {
-            gp.y->setRange(-gp.range->value(), gp.range->value());
+            if (!(lo <= hi)) continue;
+            const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(std::abs(hi) * 0.01, 1e-9);
+            y0 = lo - pad;
+            y1 = hi + pad;
         }
+        apply_ticks(gp.y, y0, y1, tick_target(area.height(), Qt::Vertical, 5));
+        gp.y->setRange(y0, y1);
     }
     return drawn;
 }

@@ -1,5 +1,8 @@
 #include "overview_view.hpp"
 
+#include <cmath>
+
+#include <QChart>
 #include <QCheckBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -84,6 +87,11 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
     range_row->addWidget(stationary_);
     range_row->addStretch();
 
+    align_ = new QTimer(this);
+    align_->setSingleShot(true);
+    align_->setInterval(0);
+    connect(align_, &QTimer::timeout, this, &OverviewView::alignPlots);
+
     auto* plots = new QWidget;
     auto* plots_layout = new QVBoxLayout(plots);
     plots_layout->setContentsMargins(0, 0, 0, 0);
@@ -93,6 +101,7 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
         p->setOffsetsRemoved(offsets_->isChecked());
         connect(p, &TimeSeriesPlot::visibleRangeChanged, this, &OverviewView::syncRange);
         connect(p, &TimeSeriesPlot::rangeDragged, this, &OverviewView::setSelection);
+        connect(p->chart(), &QChart::plotAreaChanged, align_, qOverload<>(&QTimer::start));
         plots_[g] = p;
         plots_layout->addWidget(p);
         p->hide();
@@ -208,6 +217,30 @@ std::vector<PlotView*> OverviewView::plots() const {
         if (p->traceCount() > 0) out.push_back(p);
     out.push_back(hist_);
     return out;
+}
+
+void OverviewView::alignPlots() {
+    // Each area's edges without its inset (what its own labels and legend leave it), then the
+    // insets that bring every area to the innermost edges. A second pass changes nothing, so
+    // the plotAreaChanged this causes ends here.
+    std::vector<TimeSeriesPlot*> shown;
+    double left = -INFINITY, right = INFINITY;
+    for (auto& [g, p] : plots_) {
+        if (!p->isVisible() || p->traceCount() == 0) continue;
+        const QRectF a = p->chart()->plotArea();
+        if (!a.isValid()) continue;
+        shown.push_back(p);
+        left = std::max(left, a.left() - p->insetLeft());
+        right = std::min(right, a.right() + p->insetRight());
+    }
+    if (shown.size() < 2 || !(right > left)) return;
+    for (TimeSeriesPlot* p : shown) {
+        const QRectF a = p->chart()->plotArea();
+        const double natural_left = a.left() - p->insetLeft();
+        const double natural_right = a.right() + p->insetRight();
+        p->setPlotInsets(static_cast<int>(std::lround(left - natural_left)),
+                         static_cast<int>(std::lround(natural_right - right)));
+    }
 }
 
 void OverviewView::syncRange(double t0, double t1) {

@@ -10,6 +10,7 @@
 #include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QTableWidget>
+#include <QTimer>
 #include <QWidget>
 
 #include "display_units.hpp"
@@ -49,6 +50,9 @@ class OverviewView : public QWidget {
     void updateHistogram();
     void updateTable();
     void syncRange(double t0, double t1);
+    // Lines up the stacked plots' plot areas (their y labels and legends differ in width): each
+    // plot's left and right insets make its area's edges those of the narrowest common area.
+    void alignPlots();
     Group groupOf(const std::string& channel) const;
 
     std::shared_ptr<const session::Session> session_;
@@ -63,6 +67,7 @@ class OverviewView : public QWidget {
     HistogramPlot* hist_ = nullptr;
     QTableWidget* table_ = nullptr;
     bool syncing_ = false;
+    QTimer* align_ = nullptr;  // coalesces alignPlots() after the plots' layouts change
 };
 
 }  // namespace imuwb::ui

@@ -1,8 +1,15 @@
 #include "plot_view.hpp"
 
+#include <algorithm>
+
+#include "imuwb/common/axis_ticks.hpp"
+
+#include <QAbstractAxis>
+#include <QChart>
 #include <QFileInfo>
 #include <QImage>
 #include <QKeyEvent>
+#include <QLegend>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPdfWriter>
@@ -22,6 +29,34 @@ void PlotView::adoptChart(QChart* c) {
     if (old == c) return;
     setChart(c);
     delete old;
+    applyPalette();
+}
+
+void PlotView::applyPalette() {
+    QChart* c = chart();
+    if (!c) return;
+    const QPalette p = palette();
+    const QColor back = p.color(QPalette::Base), fore = p.color(QPalette::WindowText);
+    QColor grid = fore, minor = fore, line = fore;
+    grid.setAlphaF(0.18);
+    minor.setAlphaF(0.07);
+    line.setAlphaF(0.55);
+    c->setBackgroundBrush(back);
+    c->setTitleBrush(fore);
+    c->legend()->setLabelColor(fore);
+    for (QAbstractAxis* a : c->axes()) {
+        a->setLabelsColor(fore);
+        a->setTitleBrush(fore);
+        a->setGridLineColor(grid);
+        a->setMinorGridLineColor(minor);
+        a->setLinePenColor(line);
+    }
+    setBackgroundBrush(p.color(QPalette::Window));
+}
+
+void PlotView::changeEvent(QEvent* event) {
+    QChartView::changeEvent(event);
+    if (event->type() == QEvent::PaletteChange) applyPalette();
 }
 
 void PlotView::resetZoom() {
@@ -138,6 +173,27 @@ void PlotView::drawForeground(QPainter* painter, const QRectF& rect) {
     painter->save();
     paintOverlay(*painter);
     painter->restore();
+}
+
+void apply_ticks(QValueAxis* axis, double lo, double hi, int target) {
+    // Round numbers (1, 2, 5 x 10^k) with just the decimals they need: the shared tick rules.
+    const ticks::Linear t = ticks::linear(lo, hi, target);
+    if (t.values.empty() || t.values.size() > 50) {
+        axis->setTickType(QValueAxis::TicksFixed);  // never thousands of labels
+        return;
+    }
+    axis->setTickType(QValueAxis::TicksDynamic);
+    // Qt places the ticks by adding the interval to the first one, so the zero tick can come out
+    // as -1e-17, which its printf format shows as "-0.0". Anchored a hair (1e-6 of a step, far
+    // below a pixel) above the round values, every tick near zero lands on the positive side.
+    axis->setTickAnchor(t.first + t.step * 1e-6);
+    axis->setTickInterval(t.step);
+    axis->setLabelFormat(QString::fromStdString(ticks::label_format(t)));
+}
+
+int tick_target(double pixels, Qt::Orientation o, int most) {
+    const double per = o == Qt::Vertical ? 30.0 : 90.0;
+    return std::clamp(static_cast<int>(pixels / per), 3, std::max(3, most));
 }
 
 QString save_png(QChartView& view, const QString& path, QSize size) {

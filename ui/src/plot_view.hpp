@@ -4,6 +4,7 @@
 // PNG / SVG / PDF export of exactly what is shown.
 #include <QChartView>
 #include <QString>
+#include <QValueAxis>
 
 namespace imuwb::ui {
 
@@ -16,6 +17,10 @@ class PlotView : public QChartView {
     // chart, and QChartView::setChart only releases the previous one: calling it alone leaked a
     // chart per plot, found by LeakSanitizer in the GUI tests.)
     void adoptChart(QChart* chart);
+    // The chart's colours from the widget's palette (background, title, axes, grid, legend), so
+    // that the charts follow the window's theme; called on adoption and on every palette change.
+    // Series keep their own colours.
+    void applyPalette();
 
     // Zoom/pan on the horizontal axis only (time series) or on both (log-log plots).
     void setHorizontalOnly(bool on) { horizontal_only_ = on; }
@@ -29,6 +34,7 @@ class PlotView : public QChartView {
     void resetRequested();
 
   protected:
+    void changeEvent(QEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
@@ -49,6 +55,14 @@ class PlotView : public QChartView {
 QString save_png(QChartView& view, const QString& path, QSize size);
 QString save_svg(QChartView& view, const QString& path);
 QString save_pdf(QChartView& view, const QString& path);
+// Round ticks on a value axis by the shared rules (imuwb/common/axis_ticks.hpp), for [lo, hi]
+// with about `target` ticks: every linear axis of every plot (call it before setRange).
+void apply_ticks(QValueAxis* axis, double lo, double hi, int target);
+// How many ticks an axis of `pixels` can carry: a label every 30 px upright (Qt cuts a label
+// taller than its tick spacing to "..." and hides one that overlaps the last), every 90 px
+// across; never fewer than 3, never more than `most`.
+int tick_target(double pixels, Qt::Orientation o, int most);
+
 // By extension: .png (at 2x the view size unless `png_size` is valid), .svg, .pdf.
 QString save_plot(QChartView& view, const QString& path, QSize png_size = {});
 

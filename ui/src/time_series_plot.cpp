@@ -12,6 +12,10 @@
 
 namespace imuwb::ui {
 
+namespace {
+constexpr int kMargin = 4;  // the chart's own margin, before any inset
+}  // namespace
+
 TimeSeriesPlot::TimeSeriesPlot(const QString& title, QWidget* parent)
     : PlotView(parent), title_(title) {
     setToolTip(
@@ -20,7 +24,7 @@ TimeSeriesPlot::TimeSeriesPlot(const QString& title, QWidget* parent)
     auto* c = new QChart;
     c->setTitle(title);
     c->legend()->setAlignment(Qt::AlignRight);
-    c->setMargins(QMargins(4, 4, 4, 4));
+    c->setMargins(QMargins(kMargin, kMargin, kMargin, kMargin));
     x_ = new QValueAxis;
     x_->setTitleText(tr("time (s)"));
     y_ = new QValueAxis;
@@ -34,8 +38,9 @@ TimeSeriesPlot::TimeSeriesPlot(const QString& title, QWidget* parent)
     // (0.5 s of a 4 s file, then a 1 h file) made Qt lay out thousands of labels.
     connect(x_, &QValueAxis::rangeChanged, this,
             [this](double lo, double hi) { apply_ticks(x_, lo, hi, 6); });
-    connect(y_, &QValueAxis::rangeChanged, this,
-            [this](double lo, double hi) { apply_ticks(y_, lo, hi, 5); });
+    connect(y_, &QValueAxis::rangeChanged, this, [this](double lo, double hi) {
+        apply_ticks(y_, lo, hi, tick_target(chart()->plotArea().height(), Qt::Vertical, 5));
+    });
     connect(x_, &QValueAxis::rangeChanged, this, &TimeSeriesPlot::onRangeChanged);
 
     setMinimumHeight(160);
@@ -54,6 +59,13 @@ void TimeSeriesPlot::setTraces(std::vector<Trace> traces, double t0, double t1) 
         s->setName(t.name);
         s->setUseOpenGL(false);
         chart()->addSeries(s);
+        // A 1 px cosmetic pen, in the theme's colour: Qt draws it as plain lines, where the
+        // theme's 2 px pen went through the stroker (joins, hypot and atan2 per segment) and
+        // made half of every redraw.
+        QPen pen = s->pen();
+        pen.setWidthF(1.0);
+        pen.setCosmetic(true);
+        s->setPen(pen);
         s->attachAxis(x_);
         s->attachAxis(y_);
         series_.append(s);
@@ -64,6 +76,15 @@ void TimeSeriesPlot::setTraces(std::vector<Trace> traces, double t0, double t1) 
     full1_ = t1 > t0 ? t1 : t0 + 1.0;
     setVisibleRange(full0_, full1_);
     refresh();
+}
+
+void TimeSeriesPlot::setPlotInsets(int left, int right) {
+    left = std::max(0, left);
+    right = std::max(0, right);
+    if (left == inset_left_ && right == inset_right_) return;
+    inset_left_ = left;
+    inset_right_ = right;
+    chart()->setMargins(QMargins(kMargin + left, kMargin, kMargin + right, kMargin));
 }
 
 void TimeSeriesPlot::setUnit(const QString& unit, double scale) {
@@ -97,19 +118,6 @@ void TimeSeriesPlot::applyOffsets() {
         }
         if (auto* s = series_.value(static_cast<qsizetype>(i))) s->setName(name);
     }
-}
-
-void apply_ticks(QValueAxis* axis, double lo, double hi, int target) {
-    // Round numbers (1, 2, 5 x 10^k) with just the decimals they need: the shared tick rules.
-    const ticks::Linear t = ticks::linear(lo, hi, target);
-    if (t.values.empty() || t.values.size() > 50) {
-        axis->setTickType(QValueAxis::TicksFixed);  // never thousands of labels
-        return;
-    }
-    axis->setTickType(QValueAxis::TicksDynamic);
-    axis->setTickAnchor(t.first);
-    axis->setTickInterval(t.step);
-    axis->setLabelFormat(QString::fromStdString(ticks::label_format(t)));
 }
 
 void TimeSeriesPlot::setSelection(double t0, double t1) {
@@ -174,7 +182,8 @@ qsizetype TimeSeriesPlot::refresh() {
         lo *= prefix.factor;
         hi *= prefix.factor;
         const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(std::abs(lo) * 1e-3, 1e-12);
-        apply_ticks(y_, lo - pad, hi + pad, 5);
+        apply_ticks(y_, lo - pad, hi + pad,
+                    tick_target(chart()->plotArea().height(), Qt::Vertical, 5));
         y_->setRange(lo - pad, hi + pad);
     }
     refreshing_ = false;

@@ -51,6 +51,11 @@ class TimeSeriesPlot : public PlotView {
     QValueAxis* xAxis() const { return x_; }
     QValueAxis* yAxis() const { return y_; }
     int traceCount() const { return static_cast<int>(traces_.size()); }
+    // Extra space left of the y axis and right of the legend (pixels), so that the plot areas
+    // of stacked plots line up whatever their labels' and legends' widths (OverviewView).
+    void setPlotInsets(int left, int right);
+    int insetLeft() const { return inset_left_; }
+    int insetRight() const { return inset_right_; }
 
   signals:
     void visibleRangeChanged(double t0, double t1);
@@ -78,6 +83,7 @@ class TimeSeriesPlot : public PlotView {
     QString unit_;
     QString shown_prefix_;
     bool refreshing_ = false;
+    int inset_left_ = 0, inset_right_ = 0;
     bool offsets_removed_ = false;
     void applyOffsets();  // trace offsets and legend names from offsets_removed_, scale_, unit_
     // A Shift-drag in progress: where it started and where it is, in seconds.
@@ -85,8 +91,5 @@ class TimeSeriesPlot : public PlotView {
     double drag1_ = 0.0;
     double timeAt(const QPointF& pos) const;
 };
-
-// Round ticks on a value axis by the shared rules (imuwb/common/axis_ticks.hpp).
-void apply_ticks(QValueAxis* axis, double lo, double hi, int target);
 
 }  // namespace imuwb::ui
