@@ -217,6 +217,37 @@ TEST(AllanThreads, ResultsIdenticalForOneAndTwoThreads) {
     }
 }
 
+// The dense grid's short factors are summed in batches (one pass over the phase for many m) and
+// its long ones in batches sharing a stream: each point must still be the plain definition,
+// here summed term by term in long double from the phase (NIST SP 1065 eq. 11).
+TEST(AllanBatches, EveryFactorOfADenseGridIsThePlainSum) {
+    const std::vector<double> y = white(120000, 0.3, 11);
+    AllanOptions o = plain();
+    o.grid.kind = TauGrid::Kind::Dense;
+    o.grid.dense_count = 60;
+    const AllanResult r = compute_allan(y, o);
+    ASSERT_EQ(r.status, Status::Ok) << r.message;
+    ASSERT_GT(r.points.size(), 40u);
+    ASSERT_GT(r.points.back().m, 8192);  // both kinds of batch
+    std::vector<long double> x(y.size() + 1, 0.0L);
+    for (std::size_t i = 0; i < y.size(); ++i)
+        x[i + 1] = x[i] + y[i];  // tau0 = 1
+    constexpr double kRelTol = 1e-12;
+    for (const AllanPoint& p : r.points) {
+        const auto m = static_cast<std::size_t>(p.m);
+        long double sum = 0.0L;
+        std::size_t n = 0;
+        for (std::size_t k = 0; k + 2 * m < x.size(); ++k, ++n) {
+            const long double d = x[k + 2 * m] - 2.0L * x[k + m] + x[k];
+            sum += d * d;
+        }
+        ASSERT_EQ(static_cast<std::size_t>(p.n), n) << "m = " << m;
+        const auto want =
+            static_cast<double>(std::sqrt(sum / (2.0L * static_cast<long double>(n) * m * m)));
+        EXPECT_NEAR(p.dev, want, kRelTol * want) << "m = " << m;
+    }
+}
+
 TEST(AllanWhiteNoise, OadevFollowsSigmaOverRootM) {
     // White rate noise of sigma = 0.02 at 200 Hz: OADEV(tau) = sigma sqrt(tau0 / tau). The
     // estimate is chi-square distributed; SP 1065 Table 5 gives for white FM OADEV

@@ -131,14 +131,19 @@ bool few_for_lag1(InputKind input, std::size_t n, std::int64_t m) {
 }
 
 // B1 and R(n) at m on phase points x (the tau's factor cancels in both ratios). false only when
-// cancelled; out.have stays false where OAVAR is undefined or zero.
-bool b1_stats(std::span<const double> x, std::int64_t m, WorkMeter& meter, B1Stats& out) {
+// cancelled; out.have stays false where OAVAR is undefined or zero. `oadev_sum`: OADEV's sum of
+// squares at m when the run has it already (the run's estimator is OADEV), else computed here.
+bool b1_stats(std::span<const double> x, std::int64_t m, WorkMeter& meter, B1Stats& out,
+              const long double* oadev_sum = nullptr) {
     const auto np = static_cast<std::int64_t>(x.size());
     const std::int64_t M = (np - 1) / m;
     const std::int64_t n_avar = term_count(Estimator::OADEV, m, np);
     if (M < 2 || n_avar < 1) return true;
     long double sum = 0.0L;
-    if (!detail::sum_squares(Estimator::OADEV, x, m, meter, sum)) return false;
+    if (oadev_sum)
+        sum = *oadev_sum;
+    else if (!detail::sum_squares(Estimator::OADEV, x, m, meter, sum))
+        return false;
     const double tau = static_cast<double>(m);
     const double avar = detail::variance_from_sum(Estimator::OADEV, sum, n_avar, m, tau);
     if (!(avar > 0) || !std::isfinite(avar)) return true;
@@ -236,7 +241,9 @@ AllanResult compute_allan(Samples data, const AllanOptions& o, const ProgressFn&
         points[i].n = term_count(o.estimator, factors[i], np);
         points[i].tau = static_cast<double>(factors[i]) * o.tau0;
         dev_work += points[i].n;
-        if (o.confidence && few_for_lag1(o.input, data.size(), factors[i])) dev_work += 2 * np;
+        // B1's MDEV pass, and its OADEV pass unless the run's own sum is OADEV's
+        if (o.confidence && few_for_lag1(o.input, data.size(), factors[i]))
+            dev_work += (o.estimator == Estimator::OADEV ? 1 : 2) * np;
     }
     detail::NoiseIdentifier identifier(data, o.input, noise_id_dmax(o.estimator));
     std::int64_t id_work = 0;
@@ -252,19 +259,59 @@ AllanResult compute_allan(Samples data, const AllanOptions& o, const ProgressFn&
             detail::BigBuffer phase(static_cast<std::size_t>(np));
             detail::fill_phase(data, o.input, o.tau0, phase.span());
             const std::span<const double> x = std::as_const(phase).span();
-            auto task = [&](std::size_t i, WorkMeter& meter) {
+            auto finish = [&](std::size_t i, long double sum, WorkMeter& meter) {
                 AllanPoint& p = points[i];
-                long double sum = 0.0L;
-                if (!detail::sum_squares(o.estimator, x, p.m, meter, sum)) return false;
                 const double var = detail::variance_from_sum(o.estimator, sum, p.n, p.m, p.tau);
                 p.dev = std::sqrt(std::max(0.0, var));
                 if (o.estimator == Estimator::TDEV) p.dev *= p.tau / std::sqrt(3.0);
                 if (o.confidence && few_for_lag1(o.input, data.size(), p.m))
-                    return b1_stats(x, p.m, meter, b1[i]);
+                    return b1_stats(x, p.m, meter, b1[i],
+                                    o.estimator == Estimator::OADEV ? &sum : nullptr);
                 return true;
             };
             const int threads = thread_count(o, factors.size(), dev_work);
-            if (!parallel_for(threads, factors.size(), work, progress, task, failed))
+            // OADEV's short factors in `threads` batches, each one pass over x for all of its
+            // factors (dealt in turn, so the batches cost alike); its long ones in batches of
+            // kLongBatch neighbours, which share the x[k] stream (two streams a factor from
+            // memory instead of three); every other estimator's factor alone.
+            constexpr std::size_t kLongBatch = 6;
+            std::vector<std::vector<std::size_t>> batches;
+            std::vector<std::size_t> single;
+            std::vector<std::size_t> longs;
+            for (std::size_t i = 0; i < factors.size(); ++i) {
+                if (o.estimator != Estimator::OADEV) {
+                    single.push_back(i);
+                } else if (factors[i] <= detail::kBatchMaxM) {
+                    if (batches.empty()) batches.resize(static_cast<std::size_t>(threads));
+                    batches[i % batches.size()].push_back(i);
+                } else {
+                    longs.push_back(i);
+                }
+            }
+            std::erase_if(batches, [](const auto& b) { return b.empty(); });
+            for (std::size_t k = 0; k < longs.size(); k += kLongBatch)
+                batches.emplace_back(longs.begin() + static_cast<std::ptrdiff_t>(k),
+                                     longs.begin() + static_cast<std::ptrdiff_t>(
+                                                         std::min(longs.size(), k + kLongBatch)));
+            auto task = [&](std::size_t t, WorkMeter& meter) {
+                if (t < batches.size()) {
+                    const auto& batch = batches[t];
+                    std::vector<std::int64_t> ms;
+                    for (const std::size_t i : batch)
+                        ms.push_back(points[i].m);
+                    std::vector<long double> sums(batch.size());
+                    if (!detail::sum_oadev_batch(x, ms, meter, sums)) return false;
+                    for (std::size_t j = 0; j < batch.size(); ++j)
+                        if (!finish(batch[j], sums[j], meter)) return false;
+                    return true;
+                }
+                const std::size_t i = single[t - batches.size()];
+                long double sum = 0.0L;
+                if (!detail::sum_squares(o.estimator, x, points[i].m, meter, sum)) return false;
+                return finish(i, sum, meter);
+            };
+            if (!parallel_for(threads, batches.size() + single.size(), work, progress, task,
+                              failed))
                 return failed.empty() ? fail(r, Status::Cancelled, "cancelled")
                                       : fail(r, Status::Error, failed);
         }

@@ -51,6 +51,15 @@ inline constexpr std::int64_t kBlock = 4096;
 bool sum_squares(Estimator e, std::span<const double> x, std::int64_t m, WorkMeter& meter,
                  long double& sum);
 
+// OADEV's sums at several averaging factors in one pass over x: block by block (kBlock terms),
+// every factor's terms of a block while that stretch of x (kBlock + 2m points) is in cache, with
+// the lanes and order of sum_squares, so each sum is bitwise the one sum_squares gives. Meant for
+// factors up to kBatchMaxM (the stretch fits a core's L2): a day at 200 Hz reads its 138 MB
+// phase array once for them instead of once per factor. false when cancelled.
+inline constexpr std::int64_t kBatchMaxM = 8192;
+bool sum_oadev_batch(std::span<const double> x, std::span<const std::int64_t> m, WorkMeter& meter,
+                     std::span<long double> sums);
+
 // Variance from the sum of squares: divides by the estimator's normalisation.
 double variance_from_sum(Estimator e, long double sum, std::int64_t n, std::int64_t m, double tau);
 

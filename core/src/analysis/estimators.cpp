@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "allan_kernels.hpp"
 
@@ -157,6 +158,51 @@ bool sum_squares(Estimator e, std::span<const double> x, std::int64_t m, WorkMet
             return sum_ohdev(x.data(), n, m, meter, sum);
         case Estimator::TOTDEV:
             return sum_totdev(x.data(), np, m, meter, sum);
+    }
+    return true;
+}
+
+bool sum_oadev_batch(std::span<const double> x, std::span<const std::int64_t> m, WorkMeter& meter,
+                     std::span<long double> sums) {
+    const auto np = static_cast<std::int64_t>(x.size());
+    std::vector<std::int64_t> n(m.size());
+    std::vector<long double> total(m.size(), 0.0L);
+    std::int64_t longest = 0;
+    for (std::size_t j = 0; j < m.size(); ++j) {
+        n[j] = term_count(Estimator::OADEV, m[j], np);
+        longest = std::max(longest, n[j]);
+    }
+    const double* a = x.data();
+    for (std::int64_t b = 0; b < longest; b += kBlock) {
+        for (std::size_t j = 0; j < m.size(); ++j) {
+            if (b >= n[j]) continue;
+            // block_sum's body for this factor's block, as sum_oadev runs it
+            const double* mid = a + m[j];
+            const double* far = a + 2 * m[j];
+            const std::int64_t e = std::min(n[j], b + kBlock);
+            double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+            std::int64_t k = b;
+            for (; k + 4 <= e; k += 4) {
+                const double t0 = far[k] - 2.0 * mid[k] + a[k];
+                const double t1 = far[k + 1] - 2.0 * mid[k + 1] + a[k + 1];
+                const double t2 = far[k + 2] - 2.0 * mid[k + 2] + a[k + 2];
+                const double t3 = far[k + 3] - 2.0 * mid[k + 3] + a[k + 3];
+                s0 += t0 * t0;
+                s1 += t1 * t1;
+                s2 += t2 * t2;
+                s3 += t3 * t3;
+            }
+            for (; k < e; ++k) {
+                const double t = far[k] - 2.0 * mid[k] + a[k];
+                s0 += t * t;
+            }
+            total[j] += static_cast<long double>((s0 + s1) + (s2 + s3));
+            if (!meter.add(e - b)) return false;
+        }
+    }
+    for (std::size_t j = 0; j < m.size(); ++j) {
+        sums[j] = 0.0L;
+        if (n[j] >= 1) sums[j] += total[j];
     }
     return true;
 }

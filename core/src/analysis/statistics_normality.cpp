@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -136,15 +137,22 @@ AndersonDarling anderson_darling_normal(Samples sorted, double mean, double stdd
     // A^2 = -n - (1/n) sum_{i=1}^{n} (2i - 1) [ln F(x_i) + ln(1 - F(x_{n+1-i}))]
     // Each x_i enters twice: (2i+1) ln F(x_i) and (2(n-1-i)+1) ln(1 - F(x_i)). Both logs come
     // from one tail probability t = Phi(-|z|): the tail side is ln t, the bulk side log1p(-t).
+    // A sensor's values are quantised (VectorNav ASCII: a few thousand distinct values in a
+    // day's 17 M samples), so the sorted data come in runs of equal values: the logs of a run
+    // are computed once (the same function of the same value: the same result, faster).
     double acc = 0.0;
+    double last = std::numeric_limits<double>::quiet_NaN(), log_f = 0.0, log_sf = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-        const double z = (sorted[i] - mean) / stddev;
-        const double az = std::fabs(z);
-        const double t = 0.5 * std::erfc(az / std::numbers::sqrt2);
-        const double log_tail = az < 30.0 ? std::log(t) : log_normal_cdf(-az);
-        const double log_bulk = std::log1p(-t);
-        const double log_f = z < 0.0 ? log_tail : log_bulk;   // ln F(z)
-        const double log_sf = z < 0.0 ? log_bulk : log_tail;  // ln(1 - F(z))
+        if (const double v = sorted[i]; !(v == last)) {
+            last = v;
+            const double z = (v - mean) / stddev;
+            const double az = std::fabs(z);
+            const double t = 0.5 * std::erfc(az / std::numbers::sqrt2);
+            const double log_tail = az < 30.0 ? std::log(t) : log_normal_cdf(-az);
+            const double log_bulk = std::log1p(-t);
+            log_f = z < 0.0 ? log_tail : log_bulk;   // ln F(z)
+            log_sf = z < 0.0 ? log_bulk : log_tail;  // ln(1 - F(z))
+        }
         acc += static_cast<double>(2 * i + 1) * log_f +
                static_cast<double>(2 * (n - 1 - i) + 1) * log_sf;
     }
