@@ -158,7 +158,7 @@ TEST(UserInput, OpeningFileAfterFileWhilePlotsAreZoomedNeverReadsTheOldSession) 
             // Every plot shows the new record, not a leftover range of the previous one.
             EXPECT_NEAR(p->fullEnd(), s->time_s.back(), 1e-9 * std::max(1.0, s->time_s.back()))
                 << name << " " << p->objectName().toStdString();
-            EXPECT_GT(p->series(0)->count(), 1) << name;
+            EXPECT_GT(p->drawnPoints(0).size(), 1) << name;
             // Round ticks (1, 2, 5 x 10^k) on both axes, by the shared rules.
             for (QValueAxis* a : {p->xAxis(), p->yAxis()}) {
                 EXPECT_EQ(a->tickType(), QValueAxis::TicksDynamic) << name;

@@ -130,8 +130,8 @@ TEST_P(OpensSharedFile, ShowsWhatTheLoaderFoundAndTheCliNumbers) {
     auto* gyro = w.overview()->plot(imuwb::ui::Group::Gyro);
     if (s->find("gyro_x")) {
         ASSERT_EQ(gyro->traceCount(), 3);
-        EXPECT_GT(gyro->series(0)->count(), 1);
-        EXPECT_LE(gyro->series(0)->count(), 4 * 2000 + 4);
+        EXPECT_GT(gyro->drawnPoints(0).size(), 1);
+        EXPECT_LE(gyro->drawnPoints(0).size(), 4 * 2000 + 4);
     }
     // The statistics table: one row per analysed channel, the mean as the CLI prints it.
     const auto cli = cli_analyze({file.string(), "--datasheet", "VN-100"});

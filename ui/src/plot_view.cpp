@@ -37,10 +37,14 @@ void PlotView::applyPalette() {
     if (!c) return;
     const QPalette p = palette();
     const QColor back = p.color(QPalette::Base), fore = p.color(QPalette::WindowText);
-    QColor grid = fore, minor = fore, line = fore;
-    grid.setAlphaF(0.18);
-    minor.setAlphaF(0.07);
-    line.setAlphaF(0.55);
+    // Opaque mixes of the two, not translucent lines: blending every grid line cost a third of a
+    // redraw (zoom benchmark).
+    const auto mix = [&](double f) {
+        return QColor::fromRgbF(back.redF() + f * (fore.redF() - back.redF()),
+                                back.greenF() + f * (fore.greenF() - back.greenF()),
+                                back.blueF() + f * (fore.blueF() - back.blueF()));
+    };
+    const QColor grid = mix(0.18), minor = mix(0.07), line = mix(0.55);
     c->setBackgroundBrush(back);
     c->setTitleBrush(fore);
     c->legend()->setLabelColor(fore);

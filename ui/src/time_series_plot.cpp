@@ -6,6 +6,7 @@
 #include <QChart>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QPolygonF>
 
 #include "imuwb/common/axis_ticks.hpp"
 #include "imuwb/noise/units.hpp"
@@ -54,18 +55,12 @@ void TimeSeriesPlot::setTraces(std::vector<Trace> traces, double t0, double t1) 
     series_.clear();
     refreshing_ = true;  // attachAxis emits rangeChanged before the series list is complete
     traces_ = std::move(traces);
+    drawn_.assign(traces_.size(), {});
     for (const Trace& t : traces_) {
         auto* s = new QLineSeries;
         s->setName(t.name);
         s->setUseOpenGL(false);
         chart()->addSeries(s);
-        // A 1 px cosmetic pen, in the theme's colour: Qt draws it as plain lines, where the
-        // theme's 2 px pen went through the stroker (joins, hypot and atan2 per segment) and
-        // made half of every redraw.
-        QPen pen = s->pen();
-        pen.setWidthF(1.0);
-        pen.setCosmetic(true);
-        s->setPen(pen);
         s->attachAxis(x_);
         s->attachAxis(y_);
         series_.append(s);
@@ -172,8 +167,9 @@ qsizetype TimeSeriesPlot::refresh() {
             for (QPointF& p : pts)
                 p.ry() -= off;
         drawn += pts.size();
-        series_[static_cast<qsizetype>(i)]->replace(pts);
+        drawn_[i] = std::move(pts);
     }
+    viewport()->update();
     const QString delta = offsets_removed_ ? QStringLiteral("\u0394 ") : QString();
     y_->setTitleText(unit_.isEmpty() ? QString()
                                      : delta + QString::fromStdString(prefix.display) + unit_);
@@ -238,6 +234,27 @@ void TimeSeriesPlot::mouseReleaseEvent(QMouseEvent* event) {
 void TimeSeriesPlot::paintOverlay(QPainter& painter) {
     if (series_.isEmpty()) return;
     const QRectF area = chart()->plotArea();
+    // The traces: each a polyline in its series' colour, 1 px, clipped to the plot area.
+    const double x0 = x_->min(), y0 = y_->min();
+    const double sx = x_->max() > x0 ? area.width() / (x_->max() - x0) : 0.0;
+    const double sy = y_->max() > y0 ? area.height() / (y_->max() - y0) : 0.0;
+    painter.save();
+    painter.setClipRect(area);
+    painter.setRenderHint(QPainter::Antialiasing, renderHints() & QPainter::Antialiasing);
+    QPolygonF line;
+    for (std::size_t i = 0; i < drawn_.size(); ++i) {
+        const QLineSeries* s = series_.value(static_cast<qsizetype>(i));
+        if (!s || !s->isVisible() || drawn_[i].isEmpty()) continue;
+        line.resize(drawn_[i].size());
+        for (qsizetype k = 0; k < drawn_[i].size(); ++k)
+            line[k] = QPointF(area.left() + (drawn_[i][k].x() - x0) * sx,
+                              area.bottom() - (drawn_[i][k].y() - y0) * sy);
+        QPen pen(s->color(), 1.0);
+        pen.setCosmetic(true);
+        painter.setPen(pen);
+        painter.drawPolyline(line);
+    }
+    painter.restore();
     if (drag0_) {  // the range being marked
         const double xa = chart()->mapToPosition(QPointF(*drag0_, 0), series_.first()).x();
         const double xb = chart()->mapToPosition(QPointF(drag1_, 0), series_.first()).x();

@@ -1,6 +1,6 @@
 #pragma once
 // A time-series plot of a loaded session: one line per channel, decimated to the plot width for
-// the visible range on every zoom or pan (one replace() per series), the y axis fitted to what is
+// the visible range on every zoom or pan (one polyline per trace), the y axis fitted to what is
 // visible, and the analysis selection drawn as a shaded band. Shift + drag marks a new analysis
 // range (rangeDragged); a plain drag zooms, Ctrl + drag pans, as on every plot.
 #include <memory>
@@ -45,7 +45,14 @@ class TimeSeriesPlot : public PlotView {
     double fullEnd() const { return full1_; }
     // Re-decimates for the visible range (called on every axis change); returns the points drawn.
     qsizetype refresh();
+    // Trace i's series: its name and colour in the legend, attached to the axes. Its points are
+    // not the series' (Qt Charts strokes every point of a line series again on each update, for
+    // its hover shape: half of a redraw): the plot draws drawnPoints(i) itself, as a polyline.
     QLineSeries* series(int i) const { return series_.value(i); }
+    // What trace i draws now: the decimated points, in the axis' unit and prefix, offset removed.
+    const QList<QPointF>& drawnPoints(int i) const {
+        return drawn_.at(static_cast<std::size_t>(i));
+    }
     // The SI prefix the y axis shows now ("", "m", "\u00b5", ...), chosen from the visible range.
     QString shownPrefix() const { return shown_prefix_; }
     QValueAxis* xAxis() const { return x_; }
@@ -75,6 +82,7 @@ class TimeSeriesPlot : public PlotView {
     QString title_;
     std::vector<Trace> traces_;
     QList<QLineSeries*> series_;
+    std::vector<QList<QPointF>> drawn_;  // per trace, what paintOverlay draws
     QValueAxis* x_ = nullptr;
     QValueAxis* y_ = nullptr;
     double full0_ = 0.0, full1_ = 1.0;
