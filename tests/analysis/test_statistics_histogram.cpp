@@ -121,6 +121,39 @@ TEST(Histogram, RequestedBinsAndSturges) {
     EXPECT_EQ(hs.bins(), 11u);  // ceil(log2 1000) + 1 = 10 + 1
 }
 
+// A fixed bin count is binned without sorting (the live view's hour of samples): the same
+// bins, counts and normal curve as the sorted path, NaNs skipped alike.
+TEST(Histogram, FixedBinsUnsortedMatchTheSortedPath) {
+    std::vector<double> x(50001);
+    std::uint64_t s = 42;
+    for (auto& v : x) {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        v = 1e-3 * (static_cast<double>(s >> 11) * 0x1p-53 - 0.3);
+    }
+    x[17] = std::numeric_limits<double>::quiet_NaN();
+    x[4000] = 5e-3;  // the maximum lands in the last bin
+    ia::HistogramOptions o;
+    o.bins = 40;
+    const ia::Histogram fast = ia::make_histogram(x, o);
+    std::vector<double> sorted;
+    for (double v : x)
+        if (std::isfinite(v)) sorted.push_back(v);
+    std::sort(sorted.begin(), sorted.end());
+    const ia::Histogram ref = ia::make_histogram_sorted(sorted, o);
+    ASSERT_EQ(fast.bins(), 40u);
+    EXPECT_EQ(fast.rule, ref.rule);
+    EXPECT_EQ(fast.count, ref.count);
+    EXPECT_EQ(fast.lo, ref.lo);
+    EXPECT_EQ(fast.width, ref.width);
+    EXPECT_EQ(fast.counts, ref.counts);
+    EXPECT_EQ(total(fast), 50000u);
+    ASSERT_EQ(fast.normal_expected.size(), ref.normal_expected.size());
+    for (std::size_t i = 0; i < fast.bins(); ++i)
+        EXPECT_NEAR(fast.normal_expected[i], ref.normal_expected[i],
+                    1e-9 * std::max(1.0, ref.normal_expected[i]))
+            << i;
+}
+
 TEST(Histogram, CapIsReported) {
     // 999 values in [0, 1e-6] and one at 1: FD asks for ~1e7 bins.
     std::vector<double> x(999);

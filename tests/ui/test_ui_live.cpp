@@ -74,11 +74,11 @@ TEST(LivePage, SimulatedVn100At200HzIsPlottedAndEverythingIsRecorded) {
     live->clearFrameTimes();
 
     // Plots update: the gyro x series changes between frames while data flows.
-    auto* gx = live->dashboard()->series(imuwb::ui::Group::Gyro, 0);
+    auto* dash = live->dashboard();
     QTest::qWait(1000);
-    const auto before = gx->points();
+    const auto before = dash->drawnPoints(imuwb::ui::Group::Gyro, 0);
     QTest::qWait(1500);
-    const auto after = gx->points();
+    const auto after = dash->drawnPoints(imuwb::ui::Group::Gyro, 0);
     EXPECT_GT(after.size(), 50);
     EXPECT_NE(before, after);
     EXPECT_TRUE(

@@ -12,6 +12,7 @@
 
 #include "decimator.hpp"
 #include "display_units.hpp"
+#include "live_buffer.hpp"
 #include "table_export.hpp"
 
 namespace {
@@ -106,6 +107,75 @@ TEST(Decimator, PyramidAgreesWithAPlainScanOnRandomSpans) {
         }
         ASSERT_EQ(plo, lo) << trial << " [" << a << ", " << b << "]";
         ASSERT_EQ(phi, hi) << trial << " [" << a << ", " << b << "]";
+    }
+}
+
+// The live buffer's blocks (extremes, count, mean, M2 per 256 samples, kept as samples arrive
+// and trimmed with them) against the samples themselves: the window's statistics are the plain
+// ones, and a zoomed-out frame draws the window's extremes, through trims of the front.
+TEST(LiveBuffer, BlockStatisticsAndPointsAgreeWithTheSamplesThroughTrims) {
+    imuwb::ui::LiveBuffer buf(20000);  // trims at 25000 samples, to 20000 rounded to blocks
+    std::uint64_t s = 0x2545F4914F6CDD1DULL;
+    auto next = [&] {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        return static_cast<double>(s >> 11) * 0x1p-53;
+    };
+    imuwb::link::LiveSample ls;
+    ls.sample.fields = imuwb::protocol::field::Gyro | imuwb::protocol::field::Accel;
+    for (int i = 0; i < 61234; ++i) {
+        ls.host_ns = static_cast<std::int64_t>(i) * 1'250'000;  // 800 Hz
+        ls.sample.gyro = {next() - 0.5, 1e-3 * next(), 0.0};
+        ls.sample.accel = {9.80665 + 0.01 * (next() - 0.5), 0.0, 0.0};
+        if (i % 997 == 0) ls.sample.gyro[0] = std::numeric_limits<double>::quiet_NaN();
+        if (i == 50000) ls.sample.gyro[0] = 7.0;  // a spike in the window
+        buf.append(ls);
+        if (i % 9000 != 8999 && i != 61233) continue;
+        ASSERT_LE(buf.size(), 25000u);
+        for (const std::size_t c : {std::size_t{0}, std::size_t{1}, std::size_t{3}}) {
+            for (const double back : {3.0, 10.0, 1e9}) {  // the last 3 s, 10 s, all of it
+                const double t0 = buf.latest() - back;
+                const auto v = buf.since(c, t0);
+                double n = 0, sum = 0, lo = INFINITY, hi = -INFINITY;
+                for (double x : v)
+                    if (std::isfinite(x)) {
+                        ++n;
+                        sum += x;
+                        lo = std::min(lo, x);
+                        hi = std::max(hi, x);
+                    }
+                const double mean = sum / n;
+                double ss = 0;
+                for (double x : v)
+                    if (std::isfinite(x)) ss += (x - mean) * (x - mean);
+                const auto st = buf.stats(c, t0);
+                ASSERT_EQ(st.count, static_cast<std::size_t>(n)) << i << " " << c;
+                EXPECT_NEAR(st.mean, mean, 1e-12 * std::max(1.0, std::abs(mean))) << i << " " << c;
+                EXPECT_NEAR(st.stddev, std::sqrt(ss / (n - 1)), 1e-9 * std::sqrt(ss / (n - 1)))
+                    << i << " " << c;
+                EXPECT_EQ(st.min, lo);
+                EXPECT_EQ(st.max, hi);
+                const auto pts = buf.points(c, t0, buf.latest(), 40);
+                double plo = INFINITY, phi = -INFINITY;
+                for (const QPointF& p : pts) {
+                    plo = std::min(plo, p.y());
+                    phi = std::max(phi, p.y());
+                }
+                // the drawn extremes: the window's and the one sample before it that makes the
+                // line reach the left edge
+                const auto all = buf.channel(c);
+                const std::size_t first = all.size() - v.size();
+                double elo = lo, ehi = hi;
+                if (first > 0 && std::isfinite(all[first - 1])) {
+                    elo = std::min(elo, all[first - 1]);
+                    ehi = std::max(ehi, all[first - 1]);
+                }
+                EXPECT_EQ(plo, elo) << i << " " << c;
+                EXPECT_EQ(phi, ehi) << i << " " << c;
+                EXPECT_LE(pts.size(), 2 * 40 + 2);
+            }
+        }
     }
 }
 

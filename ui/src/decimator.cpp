@@ -249,4 +249,51 @@ QList<QPointF> decimate_buffer(std::span<const double> t, std::span<const double
         });
 }
 
+QList<QPointF> decimate_buffer(std::span<const double> t, std::span<const double> y,
+                               const BlockIndex& bi, double t0, double t1, int pixels,
+                               double scale) {
+    const std::size_t n = std::min(t.size(), y.size());
+    t = t.first(n);
+    y = y.first(n);
+    const std::size_t B = bi.block;
+    const std::size_t blocks =
+        std::min({bi.time.size(), bi.min.size(), bi.max.size(), bi.imin.size(), bi.imax.size()});
+    // Blocks [0, whole) are complete; the last may be filling (its extremes so far are right).
+    auto mm = [&](std::size_t a, std::size_t b, double& lo, double& hi, std::size_t& ilo,
+                  std::size_t& ihi) {
+        const std::size_t b0 = (a + B - 1) / B, b1 = std::min(b / B, blocks);
+        if (b0 >= b1) {
+            scan(y, a, b, lo, hi, ilo, ihi);
+            return;
+        }
+        scan(y, a, b0 * B, lo, hi, ilo, ihi);
+        for (std::size_t k = b0; k < b1; ++k) {
+            if (bi.min[k] < lo) {
+                lo = bi.min[k];
+                ilo = k * B + bi.imin[k];
+            }
+            if (bi.max[k] > hi) {
+                hi = bi.max[k];
+                ihi = k * B + bi.imax[k];
+            }
+        }
+        scan(y, b1 * B, b, lo, hi, ilo, ihi);
+    };
+    const double span_s = n > 1 ? t.back() - t.front() : 0.0;
+    const double per_column =
+        span_s > 0 ? static_cast<double>(n) * (t1 - t0) / (span_s * std::max(pixels, 1)) : 0.0;
+    if (B > 1 && blocks > 0 && per_column >= 2.0 * static_cast<double>(B))
+        return decimate(t, y, t0, t1, pixels, scale, mm, true,
+                        [&](std::size_t begin, std::size_t end, double time) {
+                            const auto times = bi.time.first(blocks);
+                            const auto it = std::lower_bound(times.begin(), times.end(), time);
+                            const auto k = static_cast<std::size_t>(it - times.begin());
+                            return std::clamp(k * B, begin, end);
+                        });
+    return decimate(t, y, t0, t1, pixels, scale, mm, true,
+                    [t](std::size_t begin, std::size_t end, double time) {
+                        return exact_edge(t, begin, end, time);
+                    });
+}
+
 }  // namespace imuwb::ui

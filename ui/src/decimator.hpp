@@ -65,4 +65,18 @@ QList<QPointF> decimate_buffer(std::span<const double> t, std::span<const double
                                double t1, int pixels, double scale = 1.0,
                                bool extremes_only = false);
 
+// One level of blocks over a buffer that grows (the live view's): per `block` samples, the time
+// of the first, the extremes and their offsets in the block.
+struct BlockIndex {
+    std::size_t block = Decimator::kBlock;
+    std::span<const double> time;
+    std::span<const double> min, max;
+    std::span<const std::uint16_t> imin, imax;
+};
+// decimate_buffer's rule (2 points a column) reading whole blocks where a column holds two or
+// more: a frame of millions of samples reads thousands of blocks.
+QList<QPointF> decimate_buffer(std::span<const double> t, std::span<const double> y,
+                               const BlockIndex& blocks, double t0, double t1, int pixels,
+                               double scale = 1.0);
+
 }  // namespace imuwb::ui

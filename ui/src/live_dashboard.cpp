@@ -8,6 +8,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QPainter>
 #include <QScrollArea>
 #include <QSplitter>
 #include <QVBoxLayout>
@@ -22,6 +23,17 @@ namespace {
 
 std::size_t first_channel(Group g) {
     return static_cast<std::size_t>(g) * 3;
+}
+
+// The window's statistics from the buffer's blocks, as the histogram's title reads them.
+analysis::ChannelStats channel_stats(const LiveBuffer::Stats& b) {
+    analysis::ChannelStats s;
+    s.count = b.count;
+    s.mean = b.mean;
+    s.stddev = b.stddev;
+    s.min = b.min;
+    s.max = b.max;
+    return s;
 }
 
 QString num(double v) {
@@ -71,6 +83,7 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
             gp.series[i]->attachAxis(gp.y);
         }
         gp.view->adoptChart(c);
+        gp.view->setRenderHint(QPainter::Antialiasing, false);  // dense traces, 30 frames a second
         gp.view->setMinimumHeight(150);
         gp.unit = new QComboBox;
         gp.unit->setObjectName(QStringLiteral("liveUnit%1").arg(static_cast<int>(g)));
@@ -180,6 +193,7 @@ double LiveDashboard::scale(Group g) const {
 
 qsizetype LiveDashboard::render(const LiveBuffer& buffer) {
     if (paused() || buffer.size() == 0) return 0;
+    continueHistogram(buffer, false);
     const double t1 = std::max(buffer.latest(), 1e-3);
     const double t0 = t1 - windowSeconds();
     qsizetype drawn = 0;
@@ -188,15 +202,14 @@ qsizetype LiveDashboard::render(const LiveBuffer& buffer) {
         const int pixels = std::max(50, static_cast<int>(gp.view->chart()->plotArea().width()));
         double lo = INFINITY, hi = -INFINITY;
         for (int i = 0; i < 3; ++i) {
-            QList<QPointF> pts = decimate_buffer(
-                buffer.time(), buffer.channel(first_channel(g) + static_cast<std::size_t>(i)), t0,
-                t1, pixels, k, true);
+            QList<QPointF> pts =
+                buffer.points(first_channel(g) + static_cast<std::size_t>(i), t0, t1, pixels, k);
             for (const QPointF& p : pts) {
                 lo = std::min(lo, p.y());
                 hi = std::max(hi, p.y());
             }
             drawn += pts.size();
-            gp.series[i]->replace(pts);
+            gp.view->setTrace(gp.series[i], std::move(pts));
         }
         // Round ticks by the shared rules, set before each range (Qt lays the axis out in it).
         const double x0 = std::max(0.0, t0), x1 = std::max(t1, windowSeconds());
@@ -216,24 +229,64 @@ qsizetype LiveDashboard::render(const LiveBuffer& buffer) {
     return drawn;
 }
 
+void LiveDashboard::continueHistogram(const LiveBuffer& buffer, bool all) {
+    if (job_.part < 0) return;
+    // Samples trimmed from the front while the job ran are gone (the buffer holds more than
+    // the window, so only a changed window or a cleared buffer does that): start where it is.
+    const std::uint64_t first = buffer.firstIndex();
+    if (job_.end > first + buffer.size() || buffer.total() < job_.end) {
+        job_.part = -1;  // cleared under it: the next round starts afresh
+        return;
+    }
+    job_.next = std::max(job_.next, first);
+    const std::uint64_t stop =
+        all ? job_.end : std::min<std::uint64_t>(job_.end, job_.next + kBinPerTick);
+    const auto values = buffer.channel(job_.channel)
+                            .subspan(static_cast<std::size_t>(job_.next - first),
+                                     static_cast<std::size_t>(stop - job_.next));
+    if (job_.binner->valid()) job_.binner->add(values);
+    job_.next = stop;
+    if (job_.next < job_.end) return;
+    const int part = job_.part;
+    job_.part = -1;
+    if (job_.binner->valid())
+        hist_[part]->setHistogram(job_.name, job_.binner->finish(), job_.stats, job_.unit,
+                                  job_.scale);
+    else {  // one value only: make_histogram's single bin
+        analysis::HistogramOptions ho;
+        ho.bins = 40;
+        const auto v = buffer.since(job_.channel, buffer.latest() - windowSeconds());
+        hist_[part]->setHistogram(job_.name, analysis::make_histogram(v, ho), job_.stats, job_.unit,
+                                  job_.scale);
+    }
+}
+
 void LiveDashboard::updateStatistics(const LiveBuffer& buffer, int part) {
     if (paused() || buffer.size() == 0) return;
     const double t0 = buffer.latest() - windowSeconds();
-    analysis::StatsOptions so;
-    so.sorted = false;
     if (part < 3) {
+        // One histogram at a time: while one is still binning (a long window), this turn is
+        // skipped, so that a frame never bins more than kBinPerTick samples.
+        if (job_.part >= 0) return;
         const Group g = static_cast<Group>(hist_group_->currentData().toInt());
-        const auto values = buffer.since(first_channel(g) + static_cast<std::size_t>(part), t0);
-        const auto st = analysis::compute_stats(values, so);
-        const QString unit = plots_.at(g).unit->currentText();
-        analysis::HistogramOptions ho;
-        ho.bins = 40;
-        if (st.count > 0)
-            hist_[part]->setHistogram(
-                QString::fromStdString(group_channels(g)[static_cast<std::size_t>(part)]),
-                analysis::make_histogram(values, ho), st, unit, scale(g));
-        else
+        const std::size_t c = first_channel(g) + static_cast<std::size_t>(part);
+        const auto st = channel_stats(buffer.stats(c, t0));
+        if (st.count == 0) {
             hist_[part]->clear();
+            return;
+        }
+        // The window as it is now: its samples, range and moments, binned over the next ticks.
+        job_ = HistogramJob{};
+        job_.part = part;
+        job_.channel = c;
+        job_.end = buffer.firstIndex() + buffer.size();
+        job_.next = job_.end - buffer.since(c, t0).size();
+        job_.stats = st;
+        job_.binner.emplace(40, st);
+        job_.name = QString::fromStdString(group_channels(g)[static_cast<std::size_t>(part)]);
+        job_.unit = plots_.at(g).unit->currentText();
+        job_.scale = scale(g);
+        continueHistogram(buffer, false);
         return;
     }
     int row = 0;
@@ -242,8 +295,7 @@ void LiveDashboard::updateStatistics(const LiveBuffer& buffer, int part) {
         const QString unit = plots_.at(g).unit->currentText();
         const double k = scale(g);
         for (int i = 0; i < 3; ++i) {
-            const auto values = buffer.since(first_channel(g) + static_cast<std::size_t>(i), t0);
-            const auto st = analysis::compute_stats(values, so);
+            const auto st = buffer.stats(first_channel(g) + static_cast<std::size_t>(i), t0);
             const QStringList cells = {QString::fromStdString(names[static_cast<std::size_t>(i)]),
                                        unit,
                                        num(st.mean * k),

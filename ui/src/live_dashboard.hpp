@@ -5,6 +5,7 @@
 // replace() per series per frame; live histograms of one group's axes (mean, std, min, max, the
 // fitted normal curve) and a statistics table of every channel over the window.
 #include <map>
+#include <optional>
 #include <vector>
 
 #include <QCheckBox>
@@ -30,8 +31,12 @@ class LiveDashboard : public QWidget {
     // Redraws the plots from `buffer` (nothing when paused); returns the points drawn.
     qsizetype render(const LiveBuffer& buffer);
     // Recomputes one part of the statistics (part 0..2: the histogram of that axis, 3: the table);
-    // the page spreads the parts over ticks so that no frame pays for all of them.
+    // the page spreads the parts over ticks so that no frame pays for all of them. A histogram
+    // bins at most kBinPerTick samples a call of render() (an hour at 800 Hz is 2.9 million:
+    // eight ticks), then shows, and the next histogram waits for it; the table comes from the
+    // buffer's blocks at once.
     void updateStatistics(const LiveBuffer& buffer, int part);
+    static constexpr std::size_t kBinPerTick = 400'000;
     static constexpr int kStatisticsParts = 4;
 
     double windowSeconds() const;
@@ -40,6 +45,10 @@ class LiveDashboard : public QWidget {
     void setPaused(bool p);
     std::vector<PlotView*> plots() const;
     QLineSeries* series(Group g, int axis) const { return plots_.at(g).series[axis]; }
+    // What that trace draws now (the plot draws it, PlotView::setTrace).
+    const QList<QPointF>& drawnPoints(Group g, int axis) const {
+        return plots_.at(g).view->tracePoints(plots_.at(g).series[axis]);
+    }
     QTableWidget* statsTable() const { return table_; }
 
   private:
@@ -52,6 +61,18 @@ class LiveDashboard : public QWidget {
         QDoubleSpinBox* range = nullptr;
     };
     double scale(Group g) const;
+    // Bins the running histogram's next samples (all of them when `all`); shows it when done.
+    void continueHistogram(const LiveBuffer& buffer, bool all);
+    struct HistogramJob {
+        int part = -1;  // -1: none running
+        std::size_t channel = 0;
+        std::uint64_t next = 0, end = 0;  // absolute sample indices (LiveBuffer::firstIndex)
+        analysis::ChannelStats stats;
+        std::optional<analysis::FixedBinner> binner;
+        QString name, unit;
+        double scale = 1.0;
+    };
+    HistogramJob job_;
 
     std::map<Group, GroupPlot> plots_;
     QComboBox* window_ = nullptr;

@@ -1,5 +1,6 @@
 #include "live_page.hpp"
 
+#include <algorithm>
 #include <ctime>
 
 #include <QHBoxLayout>
@@ -118,6 +119,11 @@ void LivePage::tick() {
             buffer_.append(s);
         });
     }
+    // The buffer holds the whole window at the unit's rate (an hour at 800 Hz: 2.9 million
+    // samples; its default of 800 000 held 17 minutes of it).
+    const double rate = std::max(health_.configured_rate_hz, health_.lines_per_s);
+    buffer_.setCapacity(std::max<std::size_t>(
+        800000, static_cast<std::size_t>(dash_->windowSeconds() * rate * 1.05) + 1024));
     dash_->render(buffer_);
     // About twice a second each: one histogram or the table per tick (never all in one frame),
     // and the recording's ADEV on a tick of its own.

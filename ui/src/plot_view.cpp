@@ -13,8 +13,10 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPdfWriter>
+#include <QPolygonF>
 #include <QSvgGenerator>
 #include <QWheelEvent>
+#include <QXYSeries>
 
 namespace imuwb::ui {
 
@@ -51,9 +53,14 @@ void PlotView::applyPalette() {
     for (QAbstractAxis* a : c->axes()) {
         a->setLabelsColor(fore);
         a->setTitleBrush(fore);
-        a->setGridLineColor(grid);
-        a->setMinorGridLineColor(minor);
-        a->setLinePenColor(line);
+        // Cosmetic 1 px pens: an antialiased plot strokes a plain pen's every line.
+        for (auto [colour, set] : {std::pair{grid, &QAbstractAxis::setGridLinePen},
+                                   std::pair{minor, &QAbstractAxis::setMinorGridLinePen},
+                                   std::pair{line, &QAbstractAxis::setLinePen}}) {
+            QPen pen(colour, 1.0);
+            pen.setCosmetic(true);
+            (a->*set)(pen);
+        }
     }
     setBackgroundBrush(p.color(QPalette::Window));
 }
@@ -175,8 +182,55 @@ void PlotView::mouseReleaseEvent(QMouseEvent* event) {
 void PlotView::drawForeground(QPainter* painter, const QRectF& rect) {
     QChartView::drawForeground(painter, rect);
     painter->save();
+    paintTraces(*painter);
+    painter->restore();
+    painter->save();
     paintOverlay(*painter);
     painter->restore();
+}
+
+void PlotView::setTrace(QAbstractSeries* series, QList<QPointF> points) {
+    for (DrawnTrace& t : traces_)
+        if (t.series == series) {
+            t.points = std::move(points);
+            viewport()->update();
+            return;
+        }
+    traces_.push_back({series, std::move(points)});
+    viewport()->update();
+}
+
+const QList<QPointF>& PlotView::tracePoints(const QAbstractSeries* series) const {
+    static const QList<QPointF> none;
+    for (const DrawnTrace& t : traces_)
+        if (t.series == series) return t.points;
+    return none;
+}
+
+void PlotView::paintTraces(QPainter& painter) {
+    if (traces_.empty() || !chart()) return;
+    const QRectF area = chart()->plotArea();
+    painter.setClipRect(area);
+    QPolygonF line;
+    for (const DrawnTrace& t : traces_) {
+        const auto* xy = qobject_cast<const QXYSeries*>(t.series);
+        if (!xy || !xy->isVisible() || t.points.isEmpty()) continue;
+        const auto xs = chart()->axes(Qt::Horizontal, t.series);
+        const auto ys = chart()->axes(Qt::Vertical, t.series);
+        const auto* x = xs.isEmpty() ? nullptr : qobject_cast<const QValueAxis*>(xs.front());
+        const auto* y = ys.isEmpty() ? nullptr : qobject_cast<const QValueAxis*>(ys.front());
+        if (!x || !y || !(x->max() > x->min()) || !(y->max() > y->min())) continue;
+        const double x0 = x->min(), y0 = y->min();
+        const double sx = area.width() / (x->max() - x0), sy = area.height() / (y->max() - y0);
+        line.resize(t.points.size());
+        for (qsizetype k = 0; k < t.points.size(); ++k)
+            line[k] = QPointF(area.left() + (t.points[k].x() - x0) * sx,
+                              area.bottom() - (t.points[k].y() - y0) * sy);
+        QPen pen(xy->color(), 1.0);
+        pen.setCosmetic(true);
+        painter.setPen(pen);
+        painter.drawPolyline(line);
+    }
 }
 
 void apply_ticks(QValueAxis* axis, double lo, double hi, int target) {

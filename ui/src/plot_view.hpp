@@ -2,7 +2,12 @@
 // The base of every plot: a QChartView with zoom and pan (rubber band, wheel, keyboard), an
 // overlay hook painted in the foreground (error bars, labels) that is part of every export, and
 // PNG / SVG / PDF export of exactly what is shown.
+#include <vector>
+
+#include <QAbstractSeries>
 #include <QChartView>
+#include <QList>
+#include <QPointF>
 #include <QString>
 #include <QValueAxis>
 
@@ -21,6 +26,14 @@ class PlotView : public QChartView {
     // that the charts follow the window's theme; called on adoption and on every palette change.
     // Series keep their own colours.
     void applyPalette();
+
+    // Points drawn for `series` (in its axes' values) as a 1 px polyline in its colour, clipped
+    // to the plot area, under the overlay. The series itself stays empty: it names the trace in
+    // the legend and ties it to the axes. (Qt Charts strokes every point of a line series again
+    // on each update, for its hover shape: half of a live or zoomed frame went there.)
+    void setTrace(QAbstractSeries* series, QList<QPointF> points);
+    void clearTraces() { traces_.clear(); }
+    const QList<QPointF>& tracePoints(const QAbstractSeries* series) const;
 
     // Zoom/pan on the horizontal axis only (time series) or on both (log-log plots).
     void setHorizontalOnly(bool on) { horizontal_only_ = on; }
@@ -45,6 +58,12 @@ class PlotView : public QChartView {
     virtual void paintOverlay(QPainter& /*painter*/) {}
 
   private:
+    void paintTraces(QPainter& painter);
+    struct DrawnTrace {
+        QAbstractSeries* series = nullptr;
+        QList<QPointF> points;
+    };
+    std::vector<DrawnTrace> traces_;
     bool horizontal_only_ = true;
     bool panning_ = false;
     QPoint last_pos_;

@@ -6,7 +6,6 @@
 #include <QChart>
 #include <QMouseEvent>
 #include <QPainter>
-#include <QPolygonF>
 
 #include "imuwb/common/axis_ticks.hpp"
 #include "imuwb/noise/units.hpp"
@@ -55,7 +54,7 @@ void TimeSeriesPlot::setTraces(std::vector<Trace> traces, double t0, double t1) 
     series_.clear();
     refreshing_ = true;  // attachAxis emits rangeChanged before the series list is complete
     traces_ = std::move(traces);
-    drawn_.assign(traces_.size(), {});
+    clearTraces();
     for (const Trace& t : traces_) {
         auto* s = new QLineSeries;
         s->setName(t.name);
@@ -167,9 +166,8 @@ qsizetype TimeSeriesPlot::refresh() {
             for (QPointF& p : pts)
                 p.ry() -= off;
         drawn += pts.size();
-        drawn_[i] = std::move(pts);
+        setTrace(series_[static_cast<qsizetype>(i)], std::move(pts));
     }
-    viewport()->update();
     const QString delta = offsets_removed_ ? QStringLiteral("\u0394 ") : QString();
     y_->setTitleText(unit_.isEmpty() ? QString()
                                      : delta + QString::fromStdString(prefix.display) + unit_);
@@ -234,27 +232,7 @@ void TimeSeriesPlot::mouseReleaseEvent(QMouseEvent* event) {
 void TimeSeriesPlot::paintOverlay(QPainter& painter) {
     if (series_.isEmpty()) return;
     const QRectF area = chart()->plotArea();
-    // The traces: each a polyline in its series' colour, 1 px, clipped to the plot area.
-    const double x0 = x_->min(), y0 = y_->min();
-    const double sx = x_->max() > x0 ? area.width() / (x_->max() - x0) : 0.0;
-    const double sy = y_->max() > y0 ? area.height() / (y_->max() - y0) : 0.0;
-    painter.save();
-    painter.setClipRect(area);
-    painter.setRenderHint(QPainter::Antialiasing, renderHints() & QPainter::Antialiasing);
-    QPolygonF line;
-    for (std::size_t i = 0; i < drawn_.size(); ++i) {
-        const QLineSeries* s = series_.value(static_cast<qsizetype>(i));
-        if (!s || !s->isVisible() || drawn_[i].isEmpty()) continue;
-        line.resize(drawn_[i].size());
-        for (qsizetype k = 0; k < drawn_[i].size(); ++k)
-            line[k] = QPointF(area.left() + (drawn_[i][k].x() - x0) * sx,
-                              area.bottom() - (drawn_[i][k].y() - y0) * sy);
-        QPen pen(s->color(), 1.0);
-        pen.setCosmetic(true);
-        painter.setPen(pen);
-        painter.drawPolyline(line);
-    }
-    painter.restore();
+
     if (drag0_) {  // the range being marked
         const double xa = chart()->mapToPosition(QPointF(*drag0_, 0), series_.first()).x();
         const double xb = chart()->mapToPosition(QPointF(drag1_, 0), series_.first()).x();

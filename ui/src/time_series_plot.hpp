@@ -45,14 +45,11 @@ class TimeSeriesPlot : public PlotView {
     double fullEnd() const { return full1_; }
     // Re-decimates for the visible range (called on every axis change); returns the points drawn.
     qsizetype refresh();
-    // Trace i's series: its name and colour in the legend, attached to the axes. Its points are
-    // not the series' (Qt Charts strokes every point of a line series again on each update, for
-    // its hover shape: half of a redraw): the plot draws drawnPoints(i) itself, as a polyline.
+    // Trace i's series: its name and colour in the legend, attached to the axes; its points are
+    // drawn by the plot (PlotView::setTrace), not held by the series.
     QLineSeries* series(int i) const { return series_.value(i); }
     // What trace i draws now: the decimated points, in the axis' unit and prefix, offset removed.
-    const QList<QPointF>& drawnPoints(int i) const {
-        return drawn_.at(static_cast<std::size_t>(i));
-    }
+    const QList<QPointF>& drawnPoints(int i) const { return tracePoints(series_.value(i)); }
     // The SI prefix the y axis shows now ("", "m", "\u00b5", ...), chosen from the visible range.
     QString shownPrefix() const { return shown_prefix_; }
     QValueAxis* xAxis() const { return x_; }
@@ -82,7 +79,6 @@ class TimeSeriesPlot : public PlotView {
     QString title_;
     std::vector<Trace> traces_;
     QList<QLineSeries*> series_;
-    std::vector<QList<QPointF>> drawn_;  // per trace, what paintOverlay draws
     QValueAxis* x_ = nullptr;
     QValueAxis* y_ = nullptr;
     double full0_ = 0.0, full1_ = 1.0;

@@ -1,6 +1,7 @@
 // Histograms with automatic bin rules and a fitted normal curve (statistics.hpp).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -14,15 +15,17 @@ namespace {
 constexpr double kHardMaxBins = 1e6;  // even an explicit request is capped here
 
 // Bin index of x for bins [lo + i w, lo + (i+1) w), the last one closed on the right.
-std::size_t bin_index(double x, double lo, double w, std::size_t k) {
-    const double t = (x - lo) / w;
-    double f = std::floor(t);
-    if (!(f >= 0.0)) f = 0.0;
-    auto i = static_cast<std::size_t>(std::min(f, static_cast<double>(k - 1)));
+// `inv_w` = 1 / w: a first guess by a product and a signed truncation (no division, no floor
+// call: a bin a value for millions of values), then corrected to the edges exactly.
+inline std::size_t bin_index(double x, double lo, double w, double inv_w, std::size_t k) {
+    const double t = (x - lo) * inv_w;
+    const auto last = static_cast<std::int64_t>(k) - 1;
+    std::int64_t i =
+        t > 0.0 ? static_cast<std::int64_t>(std::min(t, static_cast<double>(last))) : 0;
     // Make the result agree with the edges as edge(i) computes them.
     if (i > 0 && x < lo + w * static_cast<double>(i)) --i;
-    if (i + 1 < k && x >= lo + w * static_cast<double>(i + 1)) ++i;
-    return i;
+    if (i < last && x >= lo + w * static_cast<double>(i + 1)) ++i;
+    return static_cast<std::size_t>(i);
 }
 
 // The grid step q when every value of `sorted` is min + k q for integers k (within rounding of
@@ -73,7 +76,62 @@ double freedman_diaconis_width(double iqr, std::size_t n) {
     return 2.0 * iqr / std::cbrt(static_cast<double>(n));
 }
 
+FixedBinner::FixedBinner(int bins, const ChannelStats& st) : known_(st) {
+    if (!(bins > 0 && static_cast<double>(bins) <= kHardMaxBins) || st.count == 0 ||
+        !(st.max > st.min) || !std::isfinite(st.max - st.min))
+        return;
+    h_.rule = BinRule::Fixed;
+    h_.mean = st.mean;
+    h_.stddev = st.stddev;
+    h_.lo = st.min;
+    h_.width = (st.max - st.min) / static_cast<double>(bins);
+    h_.counts.assign(static_cast<std::size_t>(bins), 0);
+    inv_w_ = 1.0 / h_.width;
+}
+
+void FixedBinner::add(std::span<const double> values) {
+    const std::size_t bins = h_.counts.size();
+    if (bins == 0) return;
+    for (const double x : values)
+        if (std::isfinite(x)) ++h_.counts[bin_index(x, h_.lo, h_.width, inv_w_, bins)];
+}
+
+Histogram FixedBinner::finish() const {
+    Histogram h = h_;
+    const std::size_t bins = h.counts.size();
+    h.count = 0;
+    for (const auto c : h.counts)
+        h.count += static_cast<std::size_t>(c);
+    h.normal_expected.assign(bins, 0.0);
+    const auto n = static_cast<double>(h.count);
+    if (bins > 0 && known_.stddev > 0.0) {
+        double prev = normal_cdf((h.edge(0) - known_.mean) / known_.stddev);
+        for (std::size_t i = 0; i < bins; ++i) {
+            const double right = i + 1 == bins ? known_.max : h.edge(i + 1);
+            const double cur = normal_cdf((right - known_.mean) / known_.stddev);
+            h.normal_expected[i] = n * (cur - prev);
+            prev = cur;
+        }
+    }
+    return h;
+}
+
+Histogram make_histogram(std::span<const double> data, const HistogramOptions& options,
+                         const ChannelStats& st) {
+    FixedBinner binner(options.bins, st);
+    if (!binner.valid()) return make_histogram(data, options);
+    binner.add(data);
+    return binner.finish();
+}
+
 Histogram make_histogram(std::span<const double> data, const HistogramOptions& options) {
+    if (options.bins > 0 && static_cast<double>(options.bins) <= kHardMaxBins) {
+        // A fixed number of bins needs no order: the range, mean and spread in one pass, the
+        // bins in another (the live view's hour at 800 Hz sorted 2.9 million values a frame).
+        const ChannelStats st = compute_stats(data, StatsOptions{false});
+        if (st.count > 0 && st.max > st.min && std::isfinite(st.max - st.min))
+            return make_histogram(data, options, st);
+    }
     const std::vector<double> sorted = sorted_finite(data);
     return make_histogram_sorted(sorted, options);
 }
@@ -174,8 +232,9 @@ Histogram make_histogram_sorted(Samples sorted, const HistogramOptions& options)
         }
     }
     h.counts.assign(bins, 0);
+    const double inv_w = 1.0 / h.width;
     for (double x : sorted)
-        ++h.counts[bin_index(x, h.lo, h.width, bins)];
+        ++h.counts[bin_index(x, h.lo, h.width, inv_w, bins)];
 
     h.normal_expected.assign(bins, 0.0);
     if (st.stddev > 0.0) {

@@ -146,6 +146,27 @@ struct Histogram {
 Histogram make_histogram(std::span<const double> data, const HistogramOptions& options = {});
 // The same from already sorted finite values (sorted_finite(data)).
 Histogram make_histogram_sorted(Samples sorted, const HistogramOptions& options = {});
+// A fixed number of bins (options.bins > 0) over data whose count, mean, stddev, min and max are
+// known already (the live view keeps them per block): one pass, the bins only. Falls back to
+// make_histogram when options.bins is not set or the known range is empty.
+Histogram make_histogram(std::span<const double> data, const HistogramOptions& options,
+                         const ChannelStats& known);
+
+// The same binning in parts: values added in any number of calls (the live view spreads an
+// hour's histogram over a few display ticks), finish() gives what make_histogram gives for all
+// of them. valid() is false where the known range is empty (make_histogram falls back then).
+class FixedBinner {
+  public:
+    FixedBinner(int bins, const ChannelStats& known);
+    bool valid() const noexcept { return !h_.counts.empty(); }
+    void add(std::span<const double> values);
+    Histogram finish() const;
+
+  private:
+    Histogram h_;
+    ChannelStats known_;
+    double inv_w_ = 0.0;
+};
 
 // Freedman-Diaconis bin width 2 IQR / cbrt(n) (exposed for tests and UI hints).
 double freedman_diaconis_width(double iqr, std::size_t n);
