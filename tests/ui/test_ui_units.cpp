@@ -19,6 +19,17 @@ namespace {
 
 using imuwb::ui::Decimator;
 
+// Uniform doubles in [0, 1) from xorshift64 (portable, seeded).
+struct XorShift {
+    std::uint64_t s;
+    double operator()() {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        return static_cast<double>(s >> 11) * 0x1p-53;
+    }
+};
+
 TEST(Decimator, KeepsASingleSpikeAmongAMillionSamples) {
     const std::size_t n = 1'000'000;
     std::vector<double> t(n), y(n);
@@ -56,13 +67,7 @@ TEST(Decimator, PyramidAgreesWithAPlainScanOnRandomSpans) {
     const std::size_t n = 3'000'000;  // 11719 blocks: five levels
     std::vector<double> t(n);
     std::vector<float> y(n);
-    std::uint64_t s = 0x9e3779b97f4a7c15ULL;
-    auto next = [&] {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        return static_cast<double>(s >> 11) * 0x1p-53;
-    };
+    XorShift next{0x9e3779b97f4a7c15ULL};
     for (std::size_t i = 0; i < n; ++i) {
         t[i] = static_cast<double>(i) * 0.005;
         y[i] = static_cast<float>(next() - 0.5);
@@ -115,13 +120,7 @@ TEST(Decimator, PyramidAgreesWithAPlainScanOnRandomSpans) {
 // ones, and a zoomed-out frame draws the window's extremes, through trims of the front.
 TEST(LiveBuffer, BlockStatisticsAndPointsAgreeWithTheSamplesThroughTrims) {
     imuwb::ui::LiveBuffer buf(20000);  // trims at 25000 samples, to 20000 rounded to blocks
-    std::uint64_t s = 0x2545F4914F6CDD1DULL;
-    auto next = [&] {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        return static_cast<double>(s >> 11) * 0x1p-53;
-    };
+    XorShift next{0x2545F4914F6CDD1DULL};
     imuwb::link::LiveSample ls;
     ls.sample.fields = imuwb::protocol::field::Gyro | imuwb::protocol::field::Accel;
     for (int i = 0; i < 61234; ++i) {

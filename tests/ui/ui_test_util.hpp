@@ -87,7 +87,8 @@ inline std::vector<std::string> chart_label_faults(const QGraphicsView& view) {
         const double v = n.toDouble(&ok);
         if (ok && t.owner) axes[t.owner].push_back(v);
     }
-    for (auto& [owner, values] : axes) {
+    for (auto& axis : axes) {  // (no structured binding: clang 14 cannot capture one)
+        std::vector<double>& values = axis.second;
         std::sort(values.begin(), values.end());
         values.erase(std::unique(values.begin(), values.end()), values.end());
         if (values.size() < 3) continue;
