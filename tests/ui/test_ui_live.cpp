@@ -3,6 +3,7 @@
 // and the file holds at least every sample the view saw), and the display tick stays under
 // 33 ms (its 99th percentile is printed).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -81,6 +82,24 @@ TEST(LivePage, SimulatedVn100At200HzIsPlottedAndEverythingIsRecorded) {
     const auto after = dash->drawnPoints(imuwb::ui::Group::Gyro, 0);
     EXPECT_GT(after.size(), 50);
     EXPECT_NE(before, after);
+    // Offsets removed (the default): accel z is drawn about its mean over the window, which the
+    // legend names ("z + 9.8 m/s^2"), so its noise shows instead of a flat line at -9.8.
+    {
+        using imuwb::ui::Group;
+        ASSERT_TRUE(dash->offsetsRemoved());
+        const auto& z = dash->drawnPoints(Group::Accel, 2);
+        ASSERT_GT(z.size(), 10);
+        double lo = INFINITY, hi = -INFINITY;
+        for (const QPointF& p : z) {
+            lo = std::min(lo, p.y());
+            hi = std::max(hi, p.y());
+        }
+        EXPECT_LT(std::max(std::abs(lo), std::abs(hi)), 1.0) << lo << " .. " << hi;
+        const QString name = dash->series(Group::Accel, 2)->name();
+        EXPECT_TRUE(name.contains(QStringLiteral(" + ")) ||
+                    name.contains(QStringLiteral(" \u2212 ")))
+            << name.toStdString();
+    }
     EXPECT_TRUE(
         w.findChild<QLabel*>(QStringLiteral("liveStatus"))->text().contains(QStringLiteral("REC")));
     QTest::qWait(2500);

@@ -1,7 +1,10 @@
 #include "display_units.hpp"
 
+#include <cmath>
+
 #include <QObject>
 
+#include "imuwb/common/axis_ticks.hpp"
 #include "imuwb/noise/units.hpp"
 
 namespace imuwb::ui {
@@ -74,6 +77,15 @@ double si_to(Group g, const QString& unit) {
 QString axis_label(const std::string& channel) {
     const auto us = channel.rfind('_');
     return QString::fromStdString(us == std::string::npos ? channel : channel.substr(us + 1));
+}
+
+QString offset_name(const QString& name, double shown, const QString& unit) {
+    if (shown == 0.0 || !std::isfinite(shown)) return name;
+    const ticks::Prefix p = ticks::prefix_for(std::abs(shown));  // 47e-6 T: 47 uT
+    return name + (shown < 0 ? QStringLiteral(" + ") : QStringLiteral(" \u2212 ")) +
+           QString::fromStdString(noise::format_number(std::abs(shown) * p.factor, 4)) +
+           (unit.isEmpty() ? QString()
+                           : QStringLiteral(" ") + QString::fromStdString(p.display) + unit);
 }
 
 }  // namespace imuwb::ui

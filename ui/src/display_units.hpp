@@ -27,5 +27,9 @@ QString si_unit(Group g);
 
 // Axis label of a channel ("x", "y", "z", or "yaw" ...).
 QString axis_label(const std::string& channel);
+// A trace drawn about its mean: its legend name with the mean removed, in the display unit with
+// an SI prefix ("x \u2212 36.77 \u00b5rad/s", "z + 9.849 m/s^2"); `shown` is the mean in the
+// display unit. The name alone when shown is 0.
+QString offset_name(const QString& name, double shown, const QString& unit);
 
 }  // namespace imuwb::ui

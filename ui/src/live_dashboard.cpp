@@ -53,10 +53,17 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
     autoscale_ = new QCheckBox(tr("A&utoscale"));
     autoscale_->setObjectName(QStringLiteral("liveAutoscale"));
     autoscale_->setChecked(true);
+    offsets_ = new QCheckBox(tr("&Offsets removed"));
+    offsets_->setObjectName(QStringLiteral("liveRemoveOffsets"));
+    offsets_->setToolTip(
+        tr("Draw each axis about its mean over the window (named in the legend), so that the "
+           "noise of every axis shows on one scale"));
+    offsets_->setChecked(true);
     bar->addWidget(new QLabel(tr("Window")));
     bar->addWidget(window_);
     bar->addWidget(pause_);
     bar->addWidget(autoscale_);
+    bar->addWidget(offsets_);
     bar->addStretch();
 
     auto* grid = new QGridLayout;
@@ -171,6 +178,27 @@ void LiveDashboard::setWindowSeconds(double s) {
     if (i >= 0) window_->setCurrentIndex(i);
 }
 
+bool LiveDashboard::offsetsRemoved() const {
+    return offsets_->isChecked();
+}
+
+void LiveDashboard::updateOffsets(const LiveBuffer& buffer, double t0) {
+    for (auto& [g, gp] : plots_) {
+        const auto names = group_channels(g);
+        const QString unit = gp.unit->currentText();
+        const double k = scale(g);
+        for (std::size_t i = 0; i < 3; ++i) {
+            double off = 0.0;
+            if (offsets_->isChecked())
+                if (const auto st = buffer.stats(first_channel(g) + i, t0); st.count > 0)
+                    off = st.mean;
+            gp.offset[i] = off;
+            const QString name = offset_name(axis_label(names[i]), off * k, unit);
+            if (gp.series[i]->name() != name) gp.series[i]->setName(name);
+        }
+    }
+}
+
 bool LiveDashboard::paused() const {
     return pause_->isChecked();
 }
@@ -204,6 +232,9 @@ qsizetype LiveDashboard::render(const LiveBuffer& buffer) {
         for (int i = 0; i < 3; ++i) {
             QList<QPointF> pts =
                 buffer.points(first_channel(g) + static_cast<std::size_t>(i), t0, t1, pixels, k);
+            if (const double off = gp.offset[i] * k; off != 0.0)
+                for (QPointF& p : pts)
+                    p.ry() -= off;
             for (const QPointF& p : pts) {
                 lo = std::min(lo, p.y());
                 hi = std::max(hi, p.y());
@@ -289,6 +320,7 @@ void LiveDashboard::updateStatistics(const LiveBuffer& buffer, int part) {
         continueHistogram(buffer, false);
         return;
     }
+    updateOffsets(buffer, t0);
     int row = 0;
     for (Group g : kGroups) {
         const auto names = group_channels(g);

@@ -42,6 +42,7 @@ class LiveDashboard : public QWidget {
     double windowSeconds() const;
     void setWindowSeconds(double s);
     bool paused() const;
+    bool offsetsRemoved() const;
     void setPaused(bool p);
     std::vector<PlotView*> plots() const;
     QLineSeries* series(Group g, int axis) const { return plots_.at(g).series[axis]; }
@@ -59,7 +60,10 @@ class LiveDashboard : public QWidget {
         QLineSeries* series[3] = {nullptr, nullptr, nullptr};
         QComboBox* unit = nullptr;
         QDoubleSpinBox* range = nullptr;
+        double offset[3] = {0.0, 0.0, 0.0};  // SI, subtracted before display (offsets removed)
     };
+    // The offsets and legend names from the window's means (with the table, twice a second).
+    void updateOffsets(const LiveBuffer& buffer, double t0);
     double scale(Group g) const;
     // Bins the running histogram's next samples (all of them when `all`); shows it when done.
     void continueHistogram(const LiveBuffer& buffer, bool all);
@@ -78,6 +82,7 @@ class LiveDashboard : public QWidget {
     QComboBox* window_ = nullptr;
     QCheckBox* pause_ = nullptr;
     QCheckBox* autoscale_ = nullptr;
+    QCheckBox* offsets_ = nullptr;  // each axis drawn about the window's mean
     QComboBox* hist_group_ = nullptr;
     HistogramPlot* hist_[3] = {nullptr, nullptr, nullptr};
     QTableWidget* table_ = nullptr;

@@ -7,6 +7,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 
+#include "display_units.hpp"
 #include "imuwb/common/axis_ticks.hpp"
 #include "imuwb/noise/units.hpp"
 
@@ -100,16 +101,7 @@ void TimeSeriesPlot::applyOffsets() {
         Trace& t = traces_[i];
         const double m = t.data.mean();
         t.offset = offsets_removed_ && std::isfinite(m) ? m : 0.0;
-        QString name = t.name;
-        if (t.offset != 0.0) {
-            const double shown = t.offset * scale_;
-            const ticks::Prefix p = ticks::prefix_for(std::abs(shown));  // 47e-6 T: 47 uT
-            name +=
-                (shown < 0 ? QStringLiteral(" + ") : QStringLiteral(" \u2212 ")) +
-                QString::fromStdString(noise::format_number(std::abs(shown) * p.factor, 4)) +
-                (unit_.isEmpty() ? QString()
-                                 : QStringLiteral(" ") + QString::fromStdString(p.display) + unit_);
-        }
+        const QString name = offset_name(t.name, t.offset * scale_, unit_);
         if (auto* s = series_.value(static_cast<qsizetype>(i))) s->setName(name);
     }
 }
