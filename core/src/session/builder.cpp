@@ -382,7 +382,12 @@ double check_time_base(const std::vector<double>& t, double given_hz, LoadReport
 
 Session SessionBuilder::finish(LoadReport report) {
     Session s;
-    s.rate_hz = check_time_base(time_, given_rate_hz_, report, sensor_counts());
+    if (made_time_base_ && given_rate_hz_ > 0) {
+        report.gaps = report.duplicates = report.non_monotonic = 0;
+        s.rate_hz = given_rate_hz_;
+    } else {
+        s.rate_hz = check_time_base(time_, given_rate_hz_, report, sensor_counts());
+    }
     if (!time_.empty()) {
         const double t0 = time_.front();
         for (auto& v : time_)
@@ -396,6 +401,7 @@ Session SessionBuilder::finish(LoadReport report) {
     index_.clear();
     slots_.fill(kNoColumn);
     given_rate_hz_ = 0.0;
+    made_time_base_ = false;
     reserve_ = 0;
     return s;
 }

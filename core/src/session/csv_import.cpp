@@ -249,7 +249,7 @@ LoadResult build_session(csvdetail::RowReader& rr, const std::string& source, co
     }
 
     SessionBuilder b;
-    if (nominal_hz > 0) b.set_nominal_rate(nominal_hz);
+    if (nominal_hz > 0) b.set_made_time_base(nominal_hz);
     if (raw_col >= 0 && opt.use_raw_column) {
         std::vector<std::string> ignored;
         for (const auto& c : cols)

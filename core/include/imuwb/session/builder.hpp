@@ -73,6 +73,13 @@ class SessionBuilder {
 
     // Fixes the nominal rate instead of measuring it (e.g. an assumed 40 Hz).
     void set_nominal_rate(double hz) noexcept { given_rate_hz_ = hz; }
+    // The times were made here from a rate (no time in the source): the rate is `hz` and there
+    // are no gaps or repeats to look for (the arrival-floor check is skipped: on 1e7 samples it
+    // took 120 MB and a tenth of the load).
+    void set_made_time_base(double hz) noexcept {
+        given_rate_hz_ = hz;
+        made_time_base_ = true;
+    }
     // Samples per second over the span of the times so far: the sensor's counts over it when
     // every sample has one (lost samples included), else the samples, leaving out pauses
     // longer than a second (0 with fewer than two samples).
@@ -145,6 +152,7 @@ class SessionBuilder {
     std::unordered_map<std::string, std::string> units_;
     std::size_t reserve_ = 0;
     double given_rate_hz_ = 0.0;
+    bool made_time_base_ = false;
     Column::Storage sample_storage_ = Column::Storage::F64;
 };
 
