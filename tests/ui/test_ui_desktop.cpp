@@ -4,6 +4,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QDragEnterEvent>
@@ -18,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "main_window.hpp"
+#include "overview_view.hpp"
 #include "session_document.hpp"
 #include "ui_test_util.hpp"
 
@@ -172,6 +174,13 @@ TEST(Desktop, ViewChoicesAreRememberedAcrossRuns) {
         sizes = {sizes[0] + sizes[1] - 200, 200};
         split->setSizes(sizes);
         split_state = split->saveState();
+        auto* per_axis = w.findChild<QCheckBox*>(QStringLiteral("overviewPlotPerAxis"));
+        auto* offsets = w.findChild<QCheckBox*>(QStringLiteral("liveRemoveOffsets"));
+        ASSERT_TRUE(per_axis && offsets);
+        ASSERT_FALSE(per_axis->isChecked());  // the defaults
+        ASSERT_TRUE(offsets->isChecked());
+        per_axis->setChecked(true);
+        offsets->setChecked(false);
         w.close();  // settings are saved on close
     }
     {
@@ -189,5 +198,8 @@ TEST(Desktop, ViewChoicesAreRememberedAcrossRuns) {
     EXPECT_EQ(w.findChild<QComboBox*>(QStringLiteral("overviewUnit0"))->currentText(), unit_choice);
     EXPECT_EQ(w.findChild<QSplitter*>(QStringLiteral("overviewSplitter"))->saveState(),
               split_state);
+    EXPECT_TRUE(w.findChild<QCheckBox*>(QStringLiteral("overviewPlotPerAxis"))->isChecked());
+    EXPECT_TRUE(w.overview()->plotPerAxis());
+    EXPECT_FALSE(w.findChild<QCheckBox*>(QStringLiteral("liveRemoveOffsets"))->isChecked());
     QSettings().remove(QStringLiteral("view"));  // the other tests of this run start afresh
 }

@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "connection_panel.hpp"
+#include "imuwb/render/plot.hpp"
 #include "imuwb/sim/sample_session.hpp"
 #include "live_page.hpp"
 #include "main_window.hpp"
@@ -61,11 +62,23 @@ void wheel(QWidget* target, QPoint at, int clicks) {
     QApplication::sendEvent(target, &e);
 }
 
+// The time plots the Overview shows: a group's plot, or its axes' plots when a plot per axis is
+// chosen.
 std::vector<TimeSeriesPlot*> shown_plots(MainWindow& w) {
     std::vector<TimeSeriesPlot*> out;
-    for (Group g : imuwb::ui::kGroups)
-        if (auto* p = w.overview()->plot(g); p->traceCount() > 0) out.push_back(p);
+    for (imuwb::ui::PlotView* v : w.overview()->plots())
+        if (auto* p = qobject_cast<TimeSeriesPlot*>(v); p && p->traceCount() > 0) out.push_back(p);
     return out;
+}
+
+// The span of a plot's y axis in SI units (its SI prefix undone).
+double y_span_si(const TimeSeriesPlot* p) {
+    const QString x = p->shownPrefix();
+    const double f = x == QStringLiteral("n")           ? 1e-9
+                     : x == QString::fromUtf8("\u00b5") ? 1e-6
+                     : x == QStringLiteral("m")         ? 1e-3
+                                                        : 1.0;
+    return (p->yAxis()->max() - p->yAxis()->min()) * f;
 }
 
 ::testing::AssertionResult same_span(const std::vector<TimeSeriesPlot*>& plots) {
@@ -286,4 +299,77 @@ TEST(UserInput, ShiftDragOnATimePlotSetsTheAnalysisRange) {
     QTest::mouseMove(p->viewport(), at(600.0));
     QTest::mouseRelease(p->viewport(), Qt::LeftButton, Qt::NoModifier, at(600.0));
     EXPECT_NEAR(*w.overview()->selectionBegin(), 300.0, 2 * px_s);
+}
+
+TEST(UserInput, APlotPerAxisGivesEveryAxisItsOwnScaleInItsColourOnTheLinkedSpan) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(txt, "vnymr-course-sample/imu_data.txt");
+    MainWindow w(nullptr, analysis_only());
+    w.resize(1280, 720);
+    w.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    w.openFile(QString::fromStdString(txt.string()));
+    ASSERT_TRUE(wait_analysed(w, txt)) << w.statusText().toStdString();
+    auto* per_axis = w.findChild<QCheckBox*>(QStringLiteral("overviewPlotPerAxis"));
+    auto* offsets = w.findChild<QCheckBox*>(QStringLiteral("overviewRemoveOffsets"));
+    ASSERT_TRUE(per_axis && offsets);
+    ASSERT_FALSE(per_axis->isChecked());  // the default: the axes of a quantity together
+    TimeSeriesPlot* accel = w.overview()->plot(Group::Accel);
+    ASSERT_EQ(accel->traceCount(), 3);
+    // The axes' colours are the shared palette's x, y, z (the Allan plot's and the report's).
+    QColor colour[3];
+    for (int k = 0; k < 3; ++k) {
+        colour[k] = accel->series(k)->color();
+        EXPECT_EQ(colour[k], imuwb::render::series_color(static_cast<std::size_t>(k))) << k;
+    }
+    QTest::mouseClick(offsets, Qt::LeftButton);  // off: the three on one scale hold 0 and g
+    ASSERT_FALSE(accel->offsetsRemoved());
+    const double together = y_span_si(accel);
+    EXPECT_GT(together, 5.0) << "accel_z's 9.8 m/s^2 beside x and y near 0";
+    // Zoomed in first: the span shown is kept through the change.
+    wheel(accel->viewport(), accel->viewport()->rect().center(), 2);
+    const double t0 = accel->visibleBegin(), t1 = accel->visibleEnd();
+    ASSERT_LT(t1 - t0, 0.9 * (accel->fullEnd() - accel->fullBegin()));
+
+    QTest::mouseClick(per_axis, Qt::LeftButton);
+    ASSERT_TRUE(w.overview()->plotPerAxis());
+    EXPECT_FALSE(accel->isVisible());
+    EXPECT_EQ(accel->traceCount(), 0) << "the group's plot keeps no trace it does not show";
+    const auto& axes = w.overview()->axisPlots(Group::Accel);
+    ASSERT_EQ(axes.size(), 3u);
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+        TimeSeriesPlot* p = axes[k];
+        const std::string what = "accel axis " + std::to_string(k);
+        EXPECT_TRUE(p->isVisible()) << what;
+        ASSERT_EQ(p->traceCount(), 1) << what;
+        EXPECT_EQ(p->series(0)->color(), colour[k]) << what << ": its colour in the group";
+        EXPECT_GT(p->drawnPoints(0).size(), 1) << what;
+        EXPECT_TRUE(p->chart()->title().contains(QStringLiteral("xyz").mid(int(k), 1)))
+            << what << ": " << p->chart()->title().toStdString();
+        // Its own scale: a fraction of the span that held all three.
+        EXPECT_LT(y_span_si(p), 0.2 * together) << what;
+        EXPECT_NEAR(p->visibleBegin(), t0, kSameRangeRel * (t1 - t0)) << what;
+        EXPECT_NEAR(p->visibleEnd(), t1, kSameRangeRel * (t1 - t0)) << what;
+    }
+    const auto plots = shown_plots(w);
+    EXPECT_GE(plots.size(), 9u) << "gyro, accel and mag: three plots each";
+    EXPECT_TRUE(same_span(plots)) << "after the change";
+    use_the_plots(w, txt.filename().string());  // the axes' plots stay linked
+    // A Shift-drag on an axis' plot marks the analysis range on every plot.
+    QWidget* vp = axes[1]->viewport();
+    const QPoint a = vp->rect().center() - QPoint(80, 0), b = vp->rect().center() + QPoint(80, 0);
+    QTest::mousePress(vp, Qt::LeftButton, Qt::ShiftModifier, a);
+    QTest::mouseMove(vp, b);
+    QTest::mouseRelease(vp, Qt::LeftButton, Qt::ShiftModifier, b);
+    ASSERT_TRUE(w.overview()->selectionBegin().has_value());
+    EXPECT_LT(*w.overview()->selectionBegin(), *w.overview()->selectionEnd());
+
+    QTest::mouseClick(per_axis, Qt::LeftButton);  // back: the axes together again
+    EXPECT_TRUE(accel->isVisible());
+    EXPECT_EQ(accel->traceCount(), 3);
+    for (TimeSeriesPlot* p : axes) {
+        EXPECT_FALSE(p->isVisible());
+        EXPECT_EQ(p->traceCount(), 0);
+    }
+    EXPECT_TRUE(same_span(shown_plots(w))) << "after the change back";
 }

@@ -76,13 +76,15 @@ TEST(Screenshots, EachMainViewRendersOffscreen) {
     }
     // Every page also at 1280x720 and in the dark theme (the files are in the scratch folder):
     // the window takes the size (the stacked plots scroll rather than hold it taller than the
-    // screen), nothing is blank, and the Allan plot's labels never overlap. (1024 px wide is not
-    // reached yet: the Overview's and the Allan page's top rows need 1224 and 1085 px.)
+    // screen), nothing is blank, and the Allan plot's labels never overlap. At 1024x700 the
+    // window takes the size too, and no label, button or box is narrower than its text: the
+    // rows that need more scroll in their page.
     const auto more = imuwb::test::scratch_dir("ui_screenshots_variants");
     auto* dark = w.findChild<QAction*>(QStringLiteral("actionDarkTheme"));
     ASSERT_NE(dark, nullptr);
-    for (const QSize size : {QSize(1280, 720), QSize(1600, 1000)}) {
+    for (const QSize size : {QSize(1024, 700), QSize(1280, 720), QSize(1600, 1000)}) {
         for (const bool night : {false, true}) {
+            if (size.width() == 1024 && night) continue;  // the sizes once, in light
             dark->setChecked(night);
             w.resize(size);
             for (const auto& v : views) {
@@ -95,10 +97,15 @@ TEST(Screenshots, EachMainViewRendersOffscreen) {
                 ASSERT_TRUE(img.save(QString::fromStdString((more / name).string())));
                 EXPECT_EQ(img.size(), size) << name;
                 EXPECT_GT(colours(img), 20) << name << " looks blank";
+                for (const auto& f : imuwb::test::clipped_widgets(*v.page))
+                    ADD_FAILURE() << name << ": " << f;
                 // Every chart of the page as a reviewer reads it: nothing elided, no "-0",
                 // round ticks (the texts the charts' scenes hold, as drawn).
                 for (const QChartView* chart : v.page->findChildren<QChartView*>()) {
                     if (!chart->isVisible()) continue;
+                    // Not met yet: at 1024 px the Live page's plots are 260 px wide, and their
+                    // legends cut the means ("x + 185.2 m..."; issue 11).
+                    if (size.width() < 1280 && v.page == w.live()) continue;
                     // The charts follow the theme (they stayed white in the dark one).
                     const int back = chart->chart()->backgroundBrush().color().lightness();
                     const int fore = chart->chart()->titleBrush().color().lightness();

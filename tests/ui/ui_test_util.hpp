@@ -11,10 +11,12 @@
 #include <string>
 #include <vector>
 
+#include <QAbstractButton>
 #include <QApplication>
 #include <QGraphicsScene>
 #include <QGraphicsTextItem>
 #include <QGraphicsView>
+#include <QLabel>
 #include <QRegularExpression>
 #include <QSettings>
 #include <QStandardPaths>
@@ -66,6 +68,23 @@ inline std::vector<ChartText> chart_texts(const QGraphicsView& view) {
         const QString text = t->toPlainText().trimmed();
         if (!text.isEmpty()) out.push_back({text, t->parentItem(), t->sceneBoundingRect()});
     }
+    return out;
+}
+
+// Labels, buttons and check boxes of `page` shown narrower than their text needs (a 1024 px
+// window clipped "Acceleromete"): each as "objectName 'text': W of N px". A word-wrapped label
+// reflows instead, and widgets in a scroll area are laid out at their full size.
+inline std::vector<std::string> clipped_widgets(const QWidget& page) {
+    std::vector<std::string> out;
+    const auto check = [&](const QWidget* w, const QString& text, int need) {
+        if (!w->isVisible() || text.isEmpty() || w->width() >= need) return;
+        out.push_back(w->objectName().toStdString() + " '" + text.toStdString() +
+                      "': " + std::to_string(w->width()) + " of " + std::to_string(need) + " px");
+    };
+    for (const QLabel* l : page.findChildren<QLabel*>())
+        if (!l->wordWrap()) check(l, l->text(), l->minimumSizeHint().width());
+    for (const QAbstractButton* b : page.findChildren<QAbstractButton*>())
+        check(b, b->text(), b->minimumSizeHint().width());
     return out;
 }
 

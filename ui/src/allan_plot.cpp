@@ -16,13 +16,11 @@
 
 #include "imuwb/common/axis_ticks.hpp"
 #include "imuwb/noise/units.hpp"
+#include "imuwb/render/plot.hpp"
 
 namespace imuwb::ui {
 
 namespace {
-
-const QColor kAxisColours[] = {QColor(31, 119, 180),  QColor(44, 160, 44),  QColor(214, 39, 40),
-                               QColor(148, 103, 189), QColor(255, 127, 14), QColor(23, 190, 207)};
 
 QString num(double v, int d = 4) {
     return QString::fromStdString(noise::format_number(v, d));
@@ -149,7 +147,7 @@ void AllanPlot::setChannels(std::shared_ptr<const pipeline::AnalysisReport> repo
     int k = 0;
     for (const auto* ch : channels) {
         if (!ch || ch->allan.points.empty()) continue;
-        Curve cv{ch, kAxisColours[k++ % 6], nullptr};
+        Curve cv{ch, render::series_color(static_cast<std::size_t>(k++)), nullptr};
         auto* line = new QLineSeries;
         line->setName(QString::fromStdString(ch->name));
         line->setPen(QPen(cv.colour, 1.8));

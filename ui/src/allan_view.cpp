@@ -3,6 +3,8 @@
 #include <QHBoxLayout>
 #include <QVBoxLayout>
 
+#include "page_scroll.hpp"
+
 namespace imuwb::ui {
 
 AllanView::AllanView(QWidget* parent) : QWidget(parent) {
@@ -84,10 +86,11 @@ AllanView::AllanView(QWidget* parent) : QWidget(parent) {
     message_->setWordWrap(true);
     plot_ = new AllanPlot;
     plot_->setObjectName(QStringLiteral("allanPlot"));
-    auto* layout = new QVBoxLayout(this);
+    auto* layout = new QVBoxLayout;
     layout->addLayout(bar);
     layout->addWidget(message_);
     layout->addWidget(plot_, 1);
+    set_scrolling_layout(this, layout);  // 1024 px wide: the row scrolls, never clips
 }
 
 Group AllanView::sensor() const {

@@ -35,6 +35,7 @@ HistogramPlot::HistogramPlot(QWidget* parent) : PlotView(parent) {
     }
     c->legend()->setAlignment(Qt::AlignBottom);
     adoptChart(c);
+    connect(c, &QChart::plotAreaChanged, this, &HistogramPlot::fitAxisTitle);
     setMinimumHeight(200);
 }
 
@@ -46,6 +47,7 @@ void HistogramPlot::clear() {
 }
 
 void HistogramPlot::setCompact(bool on) {
+    compact_ = on;
     chart()->legend()->setVisible(!on);
     y_->setTitleVisible(!on);
     setToolTip(on ? tr("Samples per bin (outline) and the fitted normal curve (red)") : QString());
@@ -57,18 +59,18 @@ void HistogramPlot::resizeEvent(QResizeEvent* event) {
 }
 
 void HistogramPlot::layoutTitle() {
-    // Greedy: each part on the current line while the line fits, else on a new line.
-    const QFontMetricsF fm(chart()->titleFont());
-    const double room = std::max(60.0, width() - 24.0);
-    QStringList lines;
-    for (const QString& part : title_parts_) {
-        const QString joined = lines.isEmpty() ? part : lines.back() + QStringLiteral(", ") + part;
-        if (!lines.isEmpty() && fm.horizontalAdvance(joined) <= room)
-            lines.back() = joined;
-        else
-            lines.append(part);
-    }
-    chart()->setTitle(lines.join(QStringLiteral("<br>")));
+    chart()->setTitle(
+        reflow_title(title_parts_, chart()->titleFont(), std::max(60.0, width() - 24.0)));
+}
+
+void HistogramPlot::fitAxisTitle(const QRectF& area) {
+    // The vertical axis title only where the plot area's height holds it (a short histogram
+    // beside stacked plots at 1024x700 cut "samples per bin" to "samples per ..."). Showing or
+    // hiding it changes the area's width, not its height: no loop.
+    const QFontMetricsF fm(y_->titleFont());
+    constexpr double kTitleSlack = 24;  // Qt leaves the title less than the whole axis
+    const bool fits = fm.horizontalAdvance(y_->titleText()) + kTitleSlack <= area.height();
+    if (y_->isTitleVisible() != (!compact_ && fits)) y_->setTitleVisible(!compact_ && fits);
 }
 
 void HistogramPlot::setHistogram(const QString& name, const analysis::Histogram& h,

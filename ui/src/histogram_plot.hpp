@@ -29,11 +29,13 @@ class HistogramPlot : public PlotView {
 
   private:
     void layoutTitle();
+    void fitAxisTitle(const QRectF& area);
     QStringList title_parts_;  // joined with ", " into lines that fit the width
     QLineSeries* bars_ = nullptr;
     QLineSeries* normal_ = nullptr;
     QValueAxis* x_ = nullptr;
     QValueAxis* y_ = nullptr;
+    bool compact_ = false;
 };
 
 }  // namespace imuwb::ui

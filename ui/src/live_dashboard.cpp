@@ -16,6 +16,7 @@
 #include "decimator.hpp"
 #include "imuwb/analysis/statistics.hpp"
 #include "imuwb/noise/units.hpp"
+#include "imuwb/render/plot.hpp"
 
 namespace imuwb::ui {
 
@@ -86,6 +87,7 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
             gp.series[i] = new QLineSeries;
             gp.series[i]->setName(axis_label(names[static_cast<std::size_t>(i)]));
             c->addSeries(gp.series[i]);
+            gp.series[i]->setColor(render::series_color(static_cast<std::size_t>(i)));
             gp.series[i]->attachAxis(gp.x);
             gp.series[i]->attachAxis(gp.y);
         }
@@ -196,6 +198,7 @@ void LiveDashboard::updateOffsets(const LiveBuffer& buffer, double t0) {
             const QString name = offset_name(axis_label(names[i]), off * k, unit);
             if (gp.series[i]->name() != name) gp.series[i]->setName(name);
         }
+        gp.view->fitLegend();
     }
 }
 

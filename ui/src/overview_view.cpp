@@ -14,6 +14,7 @@
 #include <QVBoxLayout>
 
 #include "imuwb/noise/units.hpp"
+#include "page_scroll.hpp"
 
 namespace imuwb::ui {
 
@@ -45,10 +46,15 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
            "the noise of every axis shows on one scale"));
     offsets_->setChecked(true);
     connect(offsets_, &QCheckBox::toggled, this, [this](bool on) {
-        for (auto& [g, p] : plots_)
+        for (TimeSeriesPlot* p : timePlots())
             p->setOffsetsRemoved(on);
     });
     top->addWidget(offsets_);
+    per_axis_ = new QCheckBox(tr("A plot per a&xis"));
+    per_axis_->setObjectName(QStringLiteral("overviewPlotPerAxis"));
+    per_axis_->setToolTip(tr("Each axis in a plot of its own, on its own scale"));
+    connect(per_axis_, &QCheckBox::toggled, this, &OverviewView::setPlotPerAxis);
+    top->addWidget(per_axis_);
     top->addStretch();
     from_ = new QDoubleSpinBox;
     from_->setObjectName(QStringLiteral("selectionFrom"));
@@ -60,7 +66,7 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
         s->setKeyboardTracking(false);
         s->setRange(0, 0);
         connect(s, &QDoubleSpinBox::valueChanged, this, [this] {
-            for (auto& [g, p] : plots_)
+            for (TimeSeriesPlot* p : timePlots())
                 p->setSelection(from_->value(), to_->value());
             emit selectionChanged();
         });
@@ -96,15 +102,14 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
     auto* plots_layout = new QVBoxLayout(plots);
     plots_layout->setContentsMargins(0, 0, 0, 0);
     for (Group g : kGroups) {
-        auto* p = new TimeSeriesPlot(group_title(g));
-        p->setObjectName(QStringLiteral("overviewPlot%1").arg(static_cast<int>(g)));
-        p->setOffsetsRemoved(offsets_->isChecked());
-        connect(p, &TimeSeriesPlot::visibleRangeChanged, this, &OverviewView::syncRange);
-        connect(p, &TimeSeriesPlot::rangeDragged, this, &OverviewView::setSelection);
-        connect(p->chart(), &QChart::plotAreaChanged, align_, qOverload<>(&QTimer::start));
-        plots_[g] = p;
-        plots_layout->addWidget(p);
-        p->hide();
+        plots_[g] = makePlot(g, QStringLiteral("overviewPlot%1").arg(static_cast<int>(g)));
+        plots_layout->addWidget(plots_[g]);
+        auto& axes = axis_plots_[g];
+        for (std::size_t k = 0; k < group_channels(g).size(); ++k) {
+            axes.push_back(makePlot(
+                g, QStringLiteral("overviewPlot%1Axis%2").arg(static_cast<int>(g)).arg(k)));
+            plots_layout->addWidget(axes.back());
+        }
     }
 
     auto* side = new QWidget;
@@ -142,10 +147,56 @@ OverviewView::OverviewView(QWidget* parent) : QWidget(parent) {
     plots_scroll->setMinimumWidth(360);
     split->setSizes({900, 600});
 
-    auto* layout = new QVBoxLayout(this);
+    auto* layout = new QVBoxLayout;
     layout->addLayout(top);
     layout->addLayout(range_row);
     layout->addWidget(split, 1);
+    set_scrolling_layout(this, layout);  // 1024 px wide: the rows scroll, never clip
+}
+
+TimeSeriesPlot* OverviewView::makePlot(Group g, const QString& name) {
+    auto* p = new TimeSeriesPlot(group_title(g));
+    p->setObjectName(name);
+    p->setOffsetsRemoved(offsets_->isChecked());
+    connect(p, &TimeSeriesPlot::visibleRangeChanged, this, &OverviewView::syncRange);
+    connect(p, &TimeSeriesPlot::rangeDragged, this, &OverviewView::setSelection);
+    connect(p->chart(), &QChart::plotAreaChanged, align_, qOverload<>(&QTimer::start));
+    p->hide();
+    return p;
+}
+
+std::vector<TimeSeriesPlot*> OverviewView::timePlots() const {
+    std::vector<TimeSeriesPlot*> out;
+    for (Group g : kGroups) {
+        out.push_back(plots_.at(g));
+        for (TimeSeriesPlot* p : axis_plots_.at(g))
+            out.push_back(p);
+    }
+    return out;
+}
+
+bool OverviewView::plotPerAxis() const {
+    return per_axis_->isChecked();
+}
+
+void OverviewView::setPlotPerAxis(bool on) {
+    if (per_axis_->isChecked() != on) {
+        per_axis_->setChecked(on);  // toggled comes back here
+        return;
+    }
+    // The same span shown before and after: the plots are rebuilt at the whole record.
+    std::optional<std::pair<double, double>> shown;
+    for (TimeSeriesPlot* p : timePlots())
+        if (p->traceCount() > 0) {
+            shown = {p->visibleBegin(), p->visibleEnd()};
+            break;
+        }
+    syncing_ = true;
+    rebuildPlots();
+    syncing_ = false;
+    if (shown)
+        for (TimeSeriesPlot* p : timePlots())
+            if (p->traceCount() > 0) p->setVisibleRange(shown->first, shown->second);
 }
 
 Group OverviewView::groupOf(const std::string& channel) const {
@@ -159,7 +210,7 @@ void OverviewView::setSession(std::shared_ptr<const session::Session> s) {
     // A swap is atomic for every plot: no range sync runs while some plots hold the new session
     // and others the old one (each plot's traces also keep their own session alive).
     syncing_ = true;
-    for (auto& [g, plot] : plots_)
+    for (TimeSeriesPlot* plot : timePlots())
         plot->setTraces({}, 0.0, 1.0);
     session_ = std::move(s);
     report_.reset();
@@ -183,27 +234,47 @@ void OverviewView::setSession(std::shared_ptr<const session::Session> s) {
 }
 
 void OverviewView::rebuildPlots() {
-    for (auto& [g, plot] : plots_) {
+    const bool per_axis = per_axis_->isChecked();
+    const double t0 = session_ && session_->size() ? session_->time_s.front() : 0.0;
+    const double t1 = session_ && session_->size() ? session_->time_s.back() : 1.0;
+    for (Group g : kGroups) {
         std::vector<TimeSeriesPlot::Trace> traces;
+        const auto names = group_channels(g);
         if (session_) {
-            for (const auto& name : group_channels(g))
-                if (const auto* c = session_->find(name))
-                    traces.push_back({axis_label(name),
-                                      Decimator(session_->time_s, c->values.samples()), session_});
+            for (std::size_t k = 0; k < names.size(); ++k)
+                if (const auto* c = session_->find(names[k]))
+                    traces.push_back({axis_label(names[k]),
+                                      Decimator(session_->time_s, c->values.samples()), session_,
+                                      0.0, static_cast<int>(k)});
         }
-        plot->setVisible(!traces.empty());
-        const double t0 = session_ && session_->size() ? session_->time_s.front() : 0.0;
-        const double t1 = session_ && session_->size() ? session_->time_s.back() : 1.0;
-        plot->setTraces(std::move(traces), t0, t1);
-        plot->setSelection(from_->value(), to_->value());
+        // Together in the group's plot, or each in its axis' plot (the others emptied: no
+        // plot keeps a trace of a session it does not show).
+        std::vector<std::vector<TimeSeriesPlot::Trace>> by_axis(axis_plots_[g].size());
+        if (per_axis)
+            for (auto& t : traces)
+                by_axis[static_cast<std::size_t>(t.axis)].push_back(std::move(t));
+        TimeSeriesPlot* group = plots_[g];
+        group->setVisible(!per_axis && !traces.empty());
+        group->setTraces(per_axis ? std::vector<TimeSeriesPlot::Trace>{} : std::move(traces), t0,
+                         t1);
+        group->setSelection(from_->value(), to_->value());
+        for (std::size_t k = 0; k < by_axis.size(); ++k) {
+            TimeSeriesPlot* p = axis_plots_[g][k];
+            p->setTitle(group_title(g) + QStringLiteral(": ") + axis_label(names[k]));
+            p->setVisible(!by_axis[k].empty());
+            p->setTraces(std::move(by_axis[k]), t0, t1);
+            p->setSelection(from_->value(), to_->value());
+        }
     }
     updateUnits();
 }
 
 void OverviewView::updateUnits() {
-    for (auto& [g, plot] : plots_) {
+    for (Group g : kGroups) {
         const QString u = units_[g]->currentText();
-        plot->setUnit(u, si_to(g, u));
+        plots_[g]->setUnit(u, si_to(g, u));
+        for (TimeSeriesPlot* p : axis_plots_[g])
+            p->setUnit(u, si_to(g, u));
     }
 }
 
@@ -213,7 +284,7 @@ TimeSeriesPlot* OverviewView::plot(Group g) const {
 
 std::vector<PlotView*> OverviewView::plots() const {
     std::vector<PlotView*> out;
-    for (const auto& [g, p] : plots_)
+    for (TimeSeriesPlot* p : timePlots())
         if (p->traceCount() > 0) out.push_back(p);
     out.push_back(hist_);
     return out;
@@ -225,7 +296,7 @@ void OverviewView::alignPlots() {
     // the plotAreaChanged this causes ends here.
     std::vector<TimeSeriesPlot*> shown;
     double left = -INFINITY, right = INFINITY;
-    for (auto& [g, p] : plots_) {
+    for (TimeSeriesPlot* p : timePlots()) {
         if (!p->isVisible() || p->traceCount() == 0) continue;
         const QRectF a = p->chart()->plotArea();
         if (!a.isValid()) continue;
@@ -246,8 +317,8 @@ void OverviewView::alignPlots() {
 void OverviewView::syncRange(double t0, double t1) {
     if (syncing_) return;
     syncing_ = true;
-    for (auto& [g, p] : plots_)
-        if (p != sender()) p->setVisibleRange(t0, t1);
+    for (TimeSeriesPlot* p : timePlots())
+        if (p != sender() && p->traceCount() > 0) p->setVisibleRange(t0, t1);
     syncing_ = false;
 }
 
@@ -267,13 +338,13 @@ void OverviewView::setSelection(double t0, double t1) {
         from_->setValue(t0);
         to_->setValue(t1);
     }
-    for (auto& [g, p] : plots_)
+    for (TimeSeriesPlot* p : timePlots())
         p->setSelection(from_->value(), to_->value());
     emit selectionChanged();
 }
 
 void OverviewView::selectVisibleRange() {
-    for (auto& [g, p] : plots_)
+    for (TimeSeriesPlot* p : timePlots())
         if (p->traceCount() > 0) {
             setSelection(p->visibleBegin(), p->visibleEnd());
             return;

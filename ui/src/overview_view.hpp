@@ -36,7 +36,12 @@ class OverviewView : public QWidget {
     // The analysis range becomes the record's longest stationary part (from the report).
     void selectStationary();
 
+    // The plot of a group's axes together (hidden while a plot per axis is chosen).
     TimeSeriesPlot* plot(Group g) const;
+    // The plots of a group's axes one by one (x, y, z; shown while a plot per axis is chosen).
+    const std::vector<TimeSeriesPlot*>& axisPlots(Group g) const { return axis_plots_.at(g); }
+    void setPlotPerAxis(bool on);
+    bool plotPerAxis() const;
     HistogramPlot* histogram() const { return hist_; }
     QTableWidget* statsTable() const { return table_; }
     std::vector<PlotView*> plots() const;
@@ -54,6 +59,9 @@ class OverviewView : public QWidget {
     // plot's left and right insets make its area's edges those of the narrowest common area.
     void alignPlots();
     Group groupOf(const std::string& channel) const;
+    // Every time plot, in page order (a group's plot, then its axes' plots).
+    std::vector<TimeSeriesPlot*> timePlots() const;
+    TimeSeriesPlot* makePlot(Group g, const QString& name);
 
     std::shared_ptr<const session::Session> session_;
     std::shared_ptr<const pipeline::AnalysisReport> report_;
@@ -62,7 +70,9 @@ class OverviewView : public QWidget {
     QDoubleSpinBox* from_ = nullptr;
     QDoubleSpinBox* to_ = nullptr;
     QPushButton* stationary_ = nullptr;
-    QCheckBox* offsets_ = nullptr;  // the time plots draw each axis about its mean
+    std::map<Group, std::vector<TimeSeriesPlot*>> axis_plots_;
+    QCheckBox* offsets_ = nullptr;   // the time plots draw each axis about its mean
+    QCheckBox* per_axis_ = nullptr;  // a plot per axis, each on its own scale
     QComboBox* hist_channel_ = nullptr;
     HistogramPlot* hist_ = nullptr;
     QTableWidget* table_ = nullptr;

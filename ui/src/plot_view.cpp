@@ -1,5 +1,8 @@
 #include "plot_view.hpp"
 
+#include <QFontMetricsF>
+#include <QLegendMarker>
+
 #include <algorithm>
 
 #include "imuwb/common/axis_ticks.hpp"
@@ -63,6 +66,36 @@ void PlotView::applyPalette() {
         }
     }
     setBackgroundBrush(p.color(QPalette::Window));
+}
+
+void PlotView::resizeEvent(QResizeEvent* event) {
+    QChartView::resizeEvent(event);
+    fitLegend();
+}
+
+void PlotView::fitLegend() {
+    QChart* c = chart();
+    if (!c || !c->legend()->isVisible()) return;
+    QLegend* legend = c->legend();
+    if (!(legend->alignment() & (Qt::AlignLeft | Qt::AlignRight))) return;
+    QFont font = legend->font();
+    if (legend_points_ <= 0) legend_points_ = font.pointSizeF();
+    if (legend_points_ <= 0) return;      // a pixel-sized font: left alone
+    constexpr double kLegendShare = 0.4;  // Qt Charts' cap on a side legend's width
+    constexpr double kMinPoints = 6.5;
+    const double room = kLegendShare * width();
+    double pts = legend_points_;
+    for (; pts > kMinPoints; pts -= 0.5) {
+        font.setPointSizeF(pts);
+        const QFontMetricsF fm(font);
+        double need = 0;
+        for (const QLegendMarker* m : legend->markers())
+            if (m->isVisible())  // the marker square, its spacing and the legend margins
+                need = std::max(need, fm.horizontalAdvance(m->label()) + 2.0 * fm.height() + 40);
+        if (need <= room) break;
+    }
+    font.setPointSizeF(std::max(pts, kMinPoints));
+    if (font != legend->font()) legend->setFont(font);
 }
 
 void PlotView::changeEvent(QEvent* event) {
@@ -231,6 +264,20 @@ void PlotView::paintTraces(QPainter& painter) {
         painter.setPen(pen);
         painter.drawPolyline(line);
     }
+}
+
+QString reflow_title(const QStringList& parts, const QFont& font, double room, int* lines_out) {
+    const QFontMetricsF fm(font);
+    QStringList lines;
+    for (const QString& part : parts) {
+        const QString joined = lines.isEmpty() ? part : lines.back() + QStringLiteral(", ") + part;
+        if (!lines.isEmpty() && fm.horizontalAdvance(joined) <= room)
+            lines.back() = joined;
+        else
+            lines.append(part);
+    }
+    if (lines_out) *lines_out = static_cast<int>(lines.size());
+    return lines.join(QStringLiteral("<br>"));
 }
 
 void apply_ticks(QValueAxis* axis, double lo, double hi, int target) {

@@ -40,6 +40,10 @@ class PlotView : public QChartView {
     // Back to the full range (the owner decides what that is: resetRequested()). Virtual: a plot
     // with round dynamic ticks sets its ticks before its range (TimeSeriesPlot).
     virtual void resetZoom();
+    // A legend beside a narrow plot has its labels cut to "x + 185...." by Qt (it gives the
+    // legend at most 40 % of the chart's width): the legend's font is made smaller, down to
+    // 6.5 pt, until its widest label fits. Called on every resize; call it after renaming series.
+    void fitLegend();
     void zoomBy(double factor);   // > 1 zooms in, around the centre
     void panBy(double fraction);  // of the visible width, positive to the right
 
@@ -48,6 +52,7 @@ class PlotView : public QChartView {
 
   protected:
     void changeEvent(QEvent* event) override;
+    void resizeEvent(QResizeEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
@@ -65,9 +70,16 @@ class PlotView : public QChartView {
     };
     std::vector<DrawnTrace> traces_;
     bool horizontal_only_ = true;
+    double legend_points_ = 0.0;  // the legend's own font size, before any fitting
     bool panning_ = false;
     QPoint last_pos_;
 };
+
+// A chart title of `parts` joined with ", " into as many lines as `room` pixels need (greedy:
+// each part on the current line while it fits), as rich text with <br> between lines; `lines`
+// gets the count. Nothing is cut short (the histograms' and the narrow live plots' titles).
+QString reflow_title(const QStringList& parts, const QFont& font, double room,
+                     int* lines = nullptr);
 
 // Exports of a plot as shown. Each returns an empty string on success, else a message naming the
 // file. PNG: `size` pixels (the view is rendered scaled to it).

@@ -10,6 +10,7 @@
 #include "display_units.hpp"
 #include "imuwb/common/axis_ticks.hpp"
 #include "imuwb/noise/units.hpp"
+#include "imuwb/render/plot.hpp"
 
 namespace imuwb::ui {
 
@@ -56,11 +57,13 @@ void TimeSeriesPlot::setTraces(std::vector<Trace> traces, double t0, double t1) 
     refreshing_ = true;  // attachAxis emits rangeChanged before the series list is complete
     traces_ = std::move(traces);
     clearTraces();
-    for (const Trace& t : traces_) {
+    for (std::size_t i = 0; i < traces_.size(); ++i) {
+        const Trace& t = traces_[i];
         auto* s = new QLineSeries;
         s->setName(t.name);
         s->setUseOpenGL(false);
-        chart()->addSeries(s);
+        chart()->addSeries(s);  // then the colour: adding decorates it with the theme's
+        s->setColor(render::series_color(t.axis >= 0 ? static_cast<std::size_t>(t.axis) : i));
         s->attachAxis(x_);
         s->attachAxis(y_);
         series_.append(s);
@@ -71,6 +74,11 @@ void TimeSeriesPlot::setTraces(std::vector<Trace> traces, double t0, double t1) 
     full1_ = t1 > t0 ? t1 : t0 + 1.0;
     setVisibleRange(full0_, full1_);
     refresh();
+}
+
+void TimeSeriesPlot::setTitle(const QString& title) {
+    title_ = title;
+    chart()->setTitle(title);
 }
 
 void TimeSeriesPlot::setPlotInsets(int left, int right) {
@@ -104,6 +112,7 @@ void TimeSeriesPlot::applyOffsets() {
         const QString name = offset_name(t.name, t.offset * scale_, unit_);
         if (auto* s = series_.value(static_cast<qsizetype>(i))) s->setName(name);
     }
+    fitLegend();
 }
 
 void TimeSeriesPlot::setSelection(double t0, double t1) {

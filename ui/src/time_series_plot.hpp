@@ -20,6 +20,7 @@ class TimeSeriesPlot : public PlotView {
     Q_OBJECT
   public:
     explicit TimeSeriesPlot(const QString& title, QWidget* parent = nullptr);
+    void setTitle(const QString& title);
 
     struct Trace {
         QString name;
@@ -28,6 +29,10 @@ class TimeSeriesPlot : public PlotView {
         // data alive, so that no signal reaching it during a session swap reads freed memory.
         std::shared_ptr<const void> owner;
         double offset = 0.0;  // subtracted before display (SI units): setOffsetsRemoved
+        // Its place among the axes of its quantity (x, y, z: 0, 1, 2), which picks its colour
+        // from the palette shared with the Allan plot and the report (render::series_color);
+        // -1: its place in this plot.
+        int axis = -1;
     };
     // Replaces every trace; the full range becomes [t0, t1].
     void setTraces(std::vector<Trace> traces, double t0, double t1);

@@ -1,5 +1,6 @@
 #include "view_settings.hpp"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QRegularExpression>
@@ -14,6 +15,8 @@ namespace {
 const QRegularExpression kCombos(QStringLiteral(
     "^(overviewUnit\\d+|liveUnit\\d+|liveWindow|allanSensor|allanUnit|allanEstimator|allanGrid)$"));
 const QRegularExpression kSpins(QStringLiteral("^(allanConfidence)$"));
+const QRegularExpression kChecks(
+    QStringLiteral("^(overviewRemoveOffsets|overviewPlotPerAxis|liveRemoveOffsets)$"));
 
 QString key(const QString& kind, const QString& name) {
     return QStringLiteral("view/%1/%2").arg(kind, name);
@@ -35,6 +38,8 @@ void save_view_settings(const QWidget* root, QSettings& s) {
         s.setValue(key(QStringLiteral("combo"), c->objectName()), c->currentText());
     for (QDoubleSpinBox* d : named<QDoubleSpinBox>(r, kSpins))
         s.setValue(key(QStringLiteral("spin"), d->objectName()), d->value());
+    for (QCheckBox* b : named<QCheckBox>(r, kChecks))
+        s.setValue(key(QStringLiteral("check"), b->objectName()), b->isChecked());
     for (QSplitter* sp : r->findChildren<QSplitter*>())
         if (!sp->objectName().isEmpty())
             s.setValue(key(QStringLiteral("splitter"), sp->objectName()), sp->saveState());
@@ -51,6 +56,10 @@ void restore_view_settings(QWidget* root, const QSettings& s) {
     for (QDoubleSpinBox* d : named<QDoubleSpinBox>(root, kSpins)) {
         const QVariant v = s.value(key(QStringLiteral("spin"), d->objectName()));
         if (v.isValid()) d->setValue(v.toDouble());
+    }
+    for (QCheckBox* b : named<QCheckBox>(root, kChecks)) {
+        const QVariant v = s.value(key(QStringLiteral("check"), b->objectName()));
+        if (v.isValid()) b->setChecked(v.toBool());
     }
     for (QSplitter* sp : root->findChildren<QSplitter*>()) {
         if (sp->objectName().isEmpty()) continue;
