@@ -118,3 +118,50 @@ TEST(Units, BadStringsNameThePosition) {
         }
     }
 }
+
+// Unit text for readers (issue 11: "m/s^2" and "sqrt(Hz)" on screen, \texttt{rad/s\^{}2} in
+// the LaTeX export): known spellings, and every one parses back to the unit it came from.
+TEST(UnitText, ScreenSpellingsAreUnicodeAndParseBackToTheSameUnit) {
+    using imuwb::noise::unit_display;
+    const std::pair<const char*, const char*> known[] = {
+        {"rad/s/sqrt(Hz)", "rad/s/\u221aHz"},
+        {"m/s^2", "m/s\u00b2"},
+        {"deg/sqrt(h)", "\u00b0/\u221ah"},
+        {"deg/h", "\u00b0/h"},
+        {"uT", "\u00b5T"},
+        {"ug/sqrt(Hz)", "\u00b5g/\u221aHz"},
+        {"m/s^3/sqrt(Hz)", "m/s\u00b3/\u221aHz"},
+        {"mdeg/s", "mdeg/s"},
+        {"uGauss/sqrt(Hz)", "\u00b5Gauss/\u221aHz"},
+        {"deg", "\u00b0"},
+        {"m/s/sqrt(h)", "m/s/\u221ah"},
+        {"rad/s^2", "rad/s\u00b2"},
+        {"T", "T"},
+        {"mg", "mg"}};
+    for (const auto& [ascii, shown] : known) {
+        EXPECT_EQ(unit_display(ascii), shown) << ascii;
+        EXPECT_EQ(unit_display(shown), shown) << "idempotent: " << ascii;
+        const auto a = imuwb::noise::Unit::parse(ascii);
+        const auto b = imuwb::noise::Unit::parse(unit_display(ascii));
+        EXPECT_EQ(a.dim, b.dim) << ascii;
+        EXPECT_DOUBLE_EQ(a.scale, b.scale) << ascii;
+    }
+    // "m" + "°/s" (an SI prefix put before a display unit) reads as millidegrees.
+    EXPECT_EQ(unit_display("m\u00b0/s"), "mdeg/s");
+    EXPECT_EQ(unit_display("samples per bin"), "samples per bin") << "no unit: as it is";
+}
+
+TEST(UnitText, LatexIsMathNotTypewriterText) {
+    using imuwb::noise::number_latex;
+    using imuwb::noise::unit_latex;
+    EXPECT_EQ(unit_latex("rad/s/sqrt(Hz)"), "$\\mathrm{rad/s/\\sqrt{Hz}}$");
+    EXPECT_EQ(unit_latex("m/s^2"), "$\\mathrm{m/s^{2}}$");
+    EXPECT_EQ(unit_latex("deg/sqrt(h)"), "$\\mathrm{{}^{\\circ}/\\sqrt{h}}$");
+    EXPECT_EQ(unit_latex("uT"), "$\\mathrm{\\mu T}$");
+    EXPECT_EQ(unit_latex("m/s\u00b2"), "$\\mathrm{m/s^{2}}$") << "from the screen's spelling";
+    EXPECT_EQ(unit_latex("a_b"), "a\\_b") << "no unit: escaped text";
+    EXPECT_EQ(number_latex(1.2e-5, 4), "$1.2\\times10^{-5}$");
+    EXPECT_EQ(number_latex(0.21, 4), "$0.21$");
+    EXPECT_EQ(number_latex(1e-7, 4), "$10^{-7}$");
+    EXPECT_EQ(number_latex(-3.5e6, 2), "$-3.5\\times10^{6}$");
+}

@@ -5,7 +5,7 @@ add_executable(session_writer_helper writer_helper.cpp)
 target_link_libraries(session_writer_helper PRIVATE imuwb_session imuwb_warnings)
 imuwb_add_test(NAME test_session
   SOURCES test_builder.cpp test_column.cpp test_rate.cpp test_format.cpp test_raw.cpp test_csv.cpp
-          test_csv_stream.cpp test_kill.cpp test_resume.cpp test_warnings.cpp
+          test_csv_stream.cpp test_kill.cpp test_resume.cpp test_warnings.cpp test_spill.cpp
   LIBS imuwb_session
   LABEL session)
 add_dependencies(test_session session_writer_helper)

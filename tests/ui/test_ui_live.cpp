@@ -83,7 +83,8 @@ TEST(LivePage, SimulatedVn100At200HzIsPlottedAndEverythingIsRecorded) {
     EXPECT_GT(after.size(), 50);
     EXPECT_NE(before, after);
     // Offsets removed (the default): accel z is drawn about its mean over the window, which the
-    // legend names ("z + 9.8 m/s^2"), so its noise shows instead of a flat line at -9.8.
+    // plot's title names ("Accelerometer: ..., z + 9.8 m/s^2"), so its noise shows instead of a
+    // flat line at -9.8; the legend names the axis.
     {
         using imuwb::ui::Group;
         ASSERT_TRUE(dash->offsetsRemoved());
@@ -95,10 +96,11 @@ TEST(LivePage, SimulatedVn100At200HzIsPlottedAndEverythingIsRecorded) {
             hi = std::max(hi, p.y());
         }
         EXPECT_LT(std::max(std::abs(lo), std::abs(hi)), 1.0) << lo << " .. " << hi;
-        const QString name = dash->series(Group::Accel, 2)->name();
-        EXPECT_TRUE(name.contains(QStringLiteral(" + ")) ||
-                    name.contains(QStringLiteral(" \u2212 ")))
-            << name.toStdString();
+        EXPECT_EQ(dash->series(Group::Accel, 2)->name(), QStringLiteral("z"));
+        const QString title = dash->plot(Group::Accel)->chart()->title();
+        EXPECT_TRUE(title.contains(QStringLiteral("z + ")) ||
+                    title.contains(QStringLiteral("z \u2212 ")))
+            << title.toStdString();
     }
     EXPECT_TRUE(
         w.findChild<QLabel*>(QStringLiteral("liveStatus"))->text().contains(QStringLiteral("REC")));

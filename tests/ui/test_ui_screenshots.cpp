@@ -103,9 +103,6 @@ TEST(Screenshots, EachMainViewRendersOffscreen) {
                 // round ticks (the texts the charts' scenes hold, as drawn).
                 for (const QChartView* chart : v.page->findChildren<QChartView*>()) {
                     if (!chart->isVisible()) continue;
-                    // Not met yet: at 1024 px the Live page's plots are 260 px wide, and their
-                    // legends cut the means ("x + 185.2 m..."; issue 11).
-                    if (size.width() < 1280 && v.page == w.live()) continue;
                     // The charts follow the theme (they stayed white in the dark one).
                     const int back = chart->chart()->backgroundBrush().color().lightness();
                     const int fore = chart->chart()->titleBrush().color().lightness();

@@ -249,11 +249,20 @@ TEST(TableExport, WritesEveryCellInEachFormat) {
     EXPECT_NE(csv.find("gyro,N,deg/sqrt(h),gyro_y,,,,false,,,0.21 (typ)"), std::string::npos)
         << csv;
     const auto md = imuwb::ui::format_table(t, F::Markdown);
-    EXPECT_NE(md.find("| N (random walk) | deg/sqrt(h) | 0.2123 ± 0.01 [within] | unresolved |"),
+    EXPECT_NE(md.find("| N (random walk) | \u00b0/\u221ah | 0.2123 ± 0.01 [within] | unresolved |"),
               std::string::npos)
         << md;
     const auto tex = imuwb::ui::format_table(t, F::Latex);
     EXPECT_NE(tex.find("gyro\\_x & gyro\\_y"), std::string::npos) << tex;
+    // Units and numbers as math, not \texttt{deg/sqrt(h)} and e-notation.
+    EXPECT_NE(tex.find("N (random walk) & $\\mathrm{{}^{\\circ}/\\sqrt{h}}$ & $0.2123$ $\\pm$ "
+                       "$0.01$ [within] & ---"),
+              std::string::npos)
+        << tex;
+    EXPECT_EQ(tex.find("texttt"), std::string::npos) << tex;
+    r.cells[0].value = 2.5e-5;
+    t.sections[0].rows[0] = r;
+    EXPECT_NE(imuwb::ui::format_table(t, F::Latex).find("$2.5\\times10^{-5}$"), std::string::npos);
     const auto js = imuwb::ui::format_table(t, F::Json);
     EXPECT_NE(js.find("\"too short\""), std::string::npos);
     F f;

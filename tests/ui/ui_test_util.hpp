@@ -89,7 +89,8 @@ inline std::vector<std::string> clipped_widgets(const QWidget& page) {
 }
 
 // What a reviewer checks on a chart as drawn: no text cut short ("Acceleromete...", a tick that
-// reads "..."), no "-0" tick, and every axis' numeric labels round: equal steps of 1, 2 or 5 x
+// reads "..."), no "-0" tick, no unit in ASCII ("m/s^2", "sqrt(Hz)", "uT"), and every axis'
+// numeric labels round: equal steps of 1, 2 or 5 x
 // 10^k (at most 2 significant digits of step), or the decades of a log axis. Returns the faults.
 inline std::vector<std::string> chart_label_faults(const QGraphicsView& view) {
     std::vector<std::string> faults;
@@ -102,6 +103,10 @@ inline std::vector<std::string> chart_label_faults(const QGraphicsView& view) {
         QString n = t.text;
         n.replace(QChar(0x2212), QLatin1Char('-'));
         if (minus_zero.match(n).hasMatch()) faults.push_back("minus zero: '" + s + "'");
+        // Units as a reader reads them (m/s², √Hz, µT), not as a parser takes them.
+        static const QRegularExpression ascii_unit(
+            QStringLiteral("(\\^[23]\\b|sqrt\\(|\\buT\\b|\\bug\\b)"));
+        if (ascii_unit.match(t.text).hasMatch()) faults.push_back("ASCII unit: '" + s + "'");
         bool ok = false;
         const double v = n.toDouble(&ok);
         if (ok && t.owner) axes[t.owner].push_back(v);

@@ -14,6 +14,7 @@
 #include <QPainter>
 #include <QToolTip>
 
+#include "display_units.hpp"
 #include "imuwb/common/axis_ticks.hpp"
 #include "imuwb/noise/units.hpp"
 #include "imuwb/render/plot.hpp"
@@ -278,7 +279,7 @@ void AllanPlot::addAsymptotes(const Curve& c, double tau_lo, double tau_hi) {
             auto* line = new QLineSeries;
             line->setName(QStringLiteral("%1 %2 = %3 %4%5")
                               .arg(QString::fromLatin1(noise::symbol(d.term)), axis,
-                                   num(e->value, 3), QString::fromStdString(e->unit),
+                                   num(e->value, 3), shown_unit(QString::fromStdString(e->unit)),
                                    inside ? QString() : tr(" (outside its span)")));
             QColor col = c.colour;
             if (!inside) col.setAlpha(70);

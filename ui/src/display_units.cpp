@@ -40,13 +40,13 @@ std::vector<std::string> group_channels(Group g) {
 QStringList group_units(Group g) {
     switch (g) {
         case Group::Gyro:
-            return {QStringLiteral("rad/s"), QStringLiteral("deg/s")};
+            return {QStringLiteral("rad/s"), QStringLiteral("\u00b0/s")};
         case Group::Accel:
-            return {QStringLiteral("m/s^2"), QStringLiteral("g")};
+            return {QStringLiteral("m/s\u00b2"), QStringLiteral("g")};
         case Group::Mag:
-            return {QStringLiteral("T"), QStringLiteral("Gauss"), QStringLiteral("uT")};
+            return {QStringLiteral("T"), QStringLiteral("Gauss"), QStringLiteral("\u00b5T")};
         case Group::Attitude:
-            return {QStringLiteral("deg"), QStringLiteral("rad")};
+            return {QStringLiteral("\u00b0"), QStringLiteral("rad")};
     }
     return {};
 }
@@ -84,8 +84,13 @@ QString offset_name(const QString& name, double shown, const QString& unit) {
     const ticks::Prefix p = ticks::prefix_for(std::abs(shown));  // 47e-6 T: 47 uT
     return name + (shown < 0 ? QStringLiteral(" + ") : QStringLiteral(" \u2212 ")) +
            QString::fromStdString(noise::format_number(std::abs(shown) * p.factor, 4)) +
-           (unit.isEmpty() ? QString()
-                           : QStringLiteral(" ") + QString::fromStdString(p.display) + unit);
+           (unit.isEmpty()
+                ? QString()
+                : QStringLiteral(" ") + shown_unit(QString::fromStdString(p.display) + unit));
+}
+
+QString shown_unit(const QString& unit) {
+    return QString::fromStdString(noise::unit_display(unit.toStdString()));
 }
 
 }  // namespace imuwb::ui

@@ -31,5 +31,8 @@ QString axis_label(const std::string& channel);
 // an SI prefix ("x \u2212 36.77 \u00b5rad/s", "z + 9.849 m/s^2"); `shown` is the mean in the
 // display unit. The name alone when shown is 0.
 QString offset_name(const QString& name, double shown, const QString& unit);
+// A unit as a reader reads it, an SI prefix put before it included ("m" + "°/s": "mdeg/s";
+// "rad/s/sqrt(Hz)": "rad/s/√Hz"): noise::unit_display, the one home of unit text.
+QString shown_unit(const QString& unit);
 
 }  // namespace imuwb::ui

@@ -10,6 +10,7 @@
 #include <QFontMetricsF>
 #include <QLegend>
 
+#include "display_units.hpp"
 #include "imuwb/noise/units.hpp"
 
 namespace imuwb::ui {
@@ -81,7 +82,7 @@ void HistogramPlot::setHistogram(const QString& name, const analysis::Histogram&
         h.bins() > 0 ? std::max(std::abs(h.edge(0)), std::abs(h.edge(h.bins()))) : 0.0;
     const ticks::Prefix prefix = ticks::prefix_for(span * std::abs(scale_in));
     const double scale = scale_in * prefix.factor;
-    const QString unit = QString::fromStdString(prefix.display) + unit_in;
+    const QString unit = shown_unit(QString::fromStdString(prefix.display) + unit_in);
     QList<QPointF> bars, curve;
     double top = 1.0;
     bars.reserve(static_cast<qsizetype>(h.bins()) * 2 + 2);

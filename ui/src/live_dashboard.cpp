@@ -92,12 +92,14 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
             gp.series[i]->attachAxis(gp.y);
         }
         gp.view->adoptChart(c);
+        // A new width may need another flow of the title (which changes only the area's height).
+        connect(c, &QChart::plotAreaChanged, this, [this, g] { layoutTitle(g); });
         gp.view->setRenderHint(QPainter::Antialiasing, false);  // dense traces, 30 frames a second
-        gp.view->setMinimumHeight(150);
+        gp.view->setMinimumHeight(170);  // a title of two lines leaves the time axis its labels
         gp.unit = new QComboBox;
         gp.unit->setObjectName(QStringLiteral("liveUnit%1").arg(static_cast<int>(g)));
         gp.unit->addItems(group_units(g));
-        if (g == Group::Gyro) gp.unit->setCurrentText(QStringLiteral("deg/s"));
+        if (g == Group::Gyro) gp.unit->setCurrentText(QStringLiteral("\u00b0/s"));
         if (g == Group::Mag) gp.unit->setCurrentText(QStringLiteral("Gauss"));
         gp.unit->setCurrentIndex(std::max(0, gp.unit->currentIndex()));
         gp.range = new QDoubleSpinBox;
@@ -189,17 +191,34 @@ void LiveDashboard::updateOffsets(const LiveBuffer& buffer, double t0) {
         const auto names = group_channels(g);
         const QString unit = gp.unit->currentText();
         const double k = scale(g);
+        QStringList means;
         for (std::size_t i = 0; i < 3; ++i) {
             double off = 0.0;
             if (offsets_->isChecked())
                 if (const auto st = buffer.stats(first_channel(g) + i, t0); st.count > 0)
                     off = st.mean;
             gp.offset[i] = off;
-            const QString name = offset_name(axis_label(names[i]), off * k, unit);
-            if (gp.series[i]->name() != name) gp.series[i]->setName(name);
+            if (off != 0.0) means.append(offset_name(axis_label(names[i]), off * k, unit));
         }
-        gp.view->fitLegend();
+        if (means != gp.means) {
+            gp.means = std::move(means);
+            layoutTitle(g);
+        }
     }
+}
+
+void LiveDashboard::layoutTitle(Group g) {
+    const auto it = plots_.find(g);
+    if (it == plots_.end()) return;  // still being built
+    GroupPlot& gp = it->second;
+    QStringList parts = gp.means;
+    QString title = group_title(g);
+    if (!parts.isEmpty()) {
+        parts.front() = title + QStringLiteral(": ") + parts.front();
+        title = reflow_title(parts, gp.view->chart()->titleFont(),
+                             std::max(60.0, gp.view->width() - 16.0));
+    }
+    if (gp.view->chart()->title() != title) gp.view->chart()->setTitle(title);
 }
 
 bool LiveDashboard::paused() const {

@@ -46,6 +46,7 @@ class LiveDashboard : public QWidget {
     void setPaused(bool p);
     std::vector<PlotView*> plots() const;
     QLineSeries* series(Group g, int axis) const { return plots_.at(g).series[axis]; }
+    PlotView* plot(Group g) const { return plots_.at(g).view; }
     // What that trace draws now (the plot draws it, PlotView::setTrace).
     const QList<QPointF>& drawnPoints(Group g, int axis) const {
         return plots_.at(g).view->tracePoints(plots_.at(g).series[axis]);
@@ -61,9 +62,14 @@ class LiveDashboard : public QWidget {
         QComboBox* unit = nullptr;
         QDoubleSpinBox* range = nullptr;
         double offset[3] = {0.0, 0.0, 0.0};  // SI, subtracted before display (offsets removed)
+        QStringList means;  // "z + 9.773 m/s²" of each axis drawn about its mean, for the title
     };
     // The offsets and legend names from the window's means (with the table, twice a second).
     void updateOffsets(const LiveBuffer& buffer, double t0);
+    // The plot's title: the group, then the means removed, reflowed into the lines its width
+    // needs (the legend beside a 260 px plot at 1024x700 cut "x + 185.2 m..."; it names only
+    // the axes now). On every change of the means and of the plot's size.
+    void layoutTitle(Group g);
     double scale(Group g) const;
     // Bins the running histogram's next samples (all of them when `all`); shows it when done.
     void continueHistogram(const LiveBuffer& buffer, bool all);

@@ -5,6 +5,7 @@
 #include <QLabel>
 #include <QScrollArea>
 
+#include "display_units.hpp"
 #include "imuwb/noise/datasheet.hpp"
 #include "imuwb/noise/units.hpp"
 
@@ -105,11 +106,13 @@ void ParameterView::rebuild() {
             t->setItem(row, 0, new QTableWidgetItem(q(r.label)));
             auto* unit = new QComboBox;
             unit->setObjectName(QStringLiteral("unit_%1_%2").arg(q(sec.sensor), q(r.key)));
+            // Shown as a reader reads it ("°/√h"), kept as the unit's ASCII spelling.
             for (const auto& u : parameter_units(sec.quantity, r.key))
-                unit->addItem(q(u));
-            unit->setCurrentText(q(r.unit));
+                unit->addItem(shown_unit(q(u)), q(u));
+            unit->setCurrentIndex(std::max(0, unit->findData(q(r.unit))));
             const std::string sensor = sec.sensor, key = r.key;
-            connect(unit, &QComboBox::textActivated, this, [this, sensor, key](const QString& u) {
+            connect(unit, &QComboBox::activated, this, [this, unit, sensor, key](int i) {
+                const QString u = unit->itemData(i).toString();
                 QMetaObject::invokeMethod(
                     this, [this, sensor, key, u] { setUnit(sensor, key, u.toStdString()); },
                     Qt::QueuedConnection);  // rebuild deletes the combo: not from its own signal

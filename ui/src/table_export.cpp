@@ -21,10 +21,14 @@ std::string full(double v) {
 
 std::string shown(const ParameterCell& c, bool latex) {
     if (!c.resolved) return latex ? "---" : "unresolved";
-    std::string s = noise::format_number(c.value, 4);
+    // LaTeX: math, a power of ten rather than e-notation ("$1.2\\times10^{-5}$").
+    const auto number = [latex](double v, int digits) {
+        return latex ? noise::number_latex(v, digits) : noise::format_number(v, digits);
+    };
+    std::string s = number(c.value, 4);
     if (c.uncertainty > 0) {
         s += latex ? " $\\pm$ " : " ± ";
-        s += noise::format_number(c.uncertainty, 2);
+        s += number(c.uncertainty, 2);
     }
     if (!c.verdict.empty()) {
         s += " [";
@@ -134,7 +138,7 @@ std::string to_markdown(const ParameterTableData& t) {
             o << "---|";
         o << "---|\n";
         for (const auto& r : sec.rows) {
-            o << "| " << r.label << " | " << r.unit << " |";
+            o << "| " << r.label << " | " << noise::unit_display(r.unit) << " |";
             for (const auto& c : r.cells)
                 o << ' ' << shown(c, false) << " |";
             o << ' ' << (r.spec.empty() ? "-" : r.spec) << " |\n";
@@ -157,7 +161,7 @@ std::string to_latex(const ParameterTableData& t) {
             o << " & " << latex_escape(ch);
         o << " & datasheet \\\\\n\\hline\n";
         for (const auto& r : sec.rows) {
-            o << latex_escape(r.label) << " & \\texttt{" << latex_escape(r.unit) << "}";
+            o << latex_escape(r.label) << " & " << noise::unit_latex(r.unit);
             for (const auto& c : r.cells)
                 o << " & " << shown(c, true);
             o << " & " << (r.spec.empty() ? "---" : latex_escape(r.spec)) << " \\\\\n";

@@ -170,8 +170,9 @@ qsizetype TimeSeriesPlot::refresh() {
         setTrace(series_[static_cast<qsizetype>(i)], std::move(pts));
     }
     const QString delta = offsets_removed_ ? QStringLiteral("\u0394 ") : QString();
-    y_->setTitleText(unit_.isEmpty() ? QString()
-                                     : delta + QString::fromStdString(prefix.display) + unit_);
+    y_->setTitleText(unit_.isEmpty()
+                         ? QString()
+                         : delta + shown_unit(QString::fromStdString(prefix.display) + unit_));
     shown_prefix_ = QString::fromStdString(prefix.display);
     if (lo <= hi) {
         lo *= prefix.factor;

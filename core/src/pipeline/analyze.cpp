@@ -104,7 +104,10 @@ analysis::Stationarity stationarity_of(const session::Session& s) {
              c.quantity == session::Quantity::SpecificForce) &&
             c.values.size() == s.time_s.size())
             chans.push_back(c.values.samples());
-    return analysis::find_stationary_range(s.time_s, chans);
+    auto out = analysis::find_stationary_range(s.time_s, chans);
+    for (const auto& c : s.channels)
+        c.values.drop_resident();  // a spilled session's columns back to their files
+    return out;
 }
 
 std::optional<noise::SensorQuantity> sensor_quantity(session::Quantity q) noexcept {
@@ -206,6 +209,8 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
     const auto mx = span_of("mag_x"), my = span_of("mag_y"), mz = span_of("mag_z");
     if (!ax.empty() || !mx.empty())
         r.stationary = analysis::stationary_summary(ax, ay, az, mx, my, mz);
+    for (const char* name : {"accel_x", "accel_y", "accel_z", "mag_x", "mag_y", "mag_z"})
+        if (const auto* c = s.find(name)) c->values.drop_resident();
     for (const auto& d : r.stationarity.disturbed)
         if (d.end >= r.t_begin && d.begin <= r.t_end) {
             r.notes.push_back("the analysed range is not stationary: " + r.stationarity.text +
@@ -228,6 +233,9 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
                 sheet ? sheet->sensor_for_channel(chans[i]->name) : nullptr;
             analyse_channel(*chans[i], lo, hi - lo, r.tau0, opt, spec, shared.for_channel(i),
                             r.channels[i]);
+            // A spilled column's pages go back to its file: memory holds the columns being
+            // analysed, not every one read so far (a day at 800 Hz is 3 GB of them).
+            chans[i]->values.drop_resident();
         }
         ++finished;
     };

@@ -17,6 +17,8 @@ namespace imuwb::session {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Once spilling, the rows held in memory are written out every 64 MiB of columns.
+constexpr std::size_t kSpillChunkBytes = std::size_t{64} << 20;
 
 struct StdName {
     std::string_view name;
@@ -95,10 +97,11 @@ std::size_t SessionBuilder::column(std::string_view name, bool fill, Column::Sto
         c.values.reserve(std::max(reserve_, time_.capacity()));
         advise_huge_pages(c.values.raw_data(), c.values.capacity() * c.values.element_size());
         // Earlier rows lack this channel; the current row (already begun) too until set().
-        c.values.assign(time_.size(), kNaN);
+        c.values.assign(memory_rows(), kNaN);
     }
     channels_.push_back(std::move(c));
     index_.emplace(std::string(name), channels_.size() - 1);
+    if (spilled_rows_ > 0) open_spill(channels_.size() - 1);
     return channels_.size() - 1;
 }
 
@@ -119,6 +122,8 @@ void SessionBuilder::append(SessionBuilder&& other) {
     const std::size_t n0 = time_.size(), n1 = other.time_.size();
     for (const auto& [name, unit] : other.units_)
         units_.emplace(name, unit);
+    if (other.spilled_rows_ > 0)
+        throw std::logic_error("SessionBuilder::append of a builder that spilled");
     std::vector<char> filled(channels_.size() + other.channels_.size(), 0);
     for (auto& oc : other.channels_) {
         // A new column starts with n0 NaNs, stored as the other side's.
@@ -133,9 +138,11 @@ void SessionBuilder::append(SessionBuilder&& other) {
         filled[col] = 1;
     }
     for (std::size_t c = 0; c < channels_.size(); ++c)
-        if (!filled[c]) channels_[c].values.resize(n0 + n1, kNaN);
+        if (!filled[c]) channels_[c].values.resize(n0 + n1 - spilled_rows_, kNaN);
     time_.insert(time_.end(), other.time_.begin(), other.time_.end());
     other = SessionBuilder{};
+    if (spill_bytes_ > 0 && memory_bytes() > (spilled_rows_ > 0 ? kSpillChunkBytes : spill_bytes_))
+        spill_rows();
 }
 
 void SessionBuilder::set(std::size_t col, double v) {
@@ -382,6 +389,10 @@ double check_time_base(const std::vector<double>& t, double given_hz, LoadReport
 
 Session SessionBuilder::finish(LoadReport report) {
     Session s;
+    if (spilled_rows_ > 0) {
+        spill_rows();
+        map_spilled();
+    }
     if (made_time_base_ && given_rate_hz_ > 0) {
         report.gaps = report.duplicates = report.non_monotonic = 0;
         s.rate_hz = given_rate_hz_;
@@ -403,6 +414,8 @@ Session SessionBuilder::finish(LoadReport report) {
     given_rate_hz_ = 0.0;
     made_time_base_ = false;
     reserve_ = 0;
+    spilled_rows_ = 0;
+    spill_.clear();
     return s;
 }
 

@@ -1,12 +1,43 @@
 // Column and DoubleView (column.hpp).
 #include "imuwb/session/column.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdint>
 
 namespace imuwb::session {
 
+ColumnMapping::~ColumnMapping() {
+    if (data && bytes) munmap(const_cast<void*>(data), bytes);
+}
+
+Column Column::mapped(std::shared_ptr<const ColumnMapping> map, Storage s, std::size_t n) {
+    Column c(s);
+    c.map_ = std::move(map);
+    c.map_n_ = n;
+    return c;
+}
+
+void Column::drop_resident() const noexcept {
+    if (!map_ || !map_->data) return;
+    // Whole pages only (the mapping starts on one); the kernel refills them from the file.
+    madvise(const_cast<void*>(map_->data), map_->bytes, MADV_DONTNEED);
+}
+
+void Column::materialize() {
+    if (!map_) return;
+    if (is_f32())
+        f_.assign(fdata(), fdata() + map_n_);
+    else
+        d_.assign(ddata(), ddata() + map_n_);
+    map_.reset();
+    map_n_ = 0;
+}
+
 void Column::set_storage(Storage s) {
     if (s == storage_) return;
+    materialize();
     if (s == Storage::F32) {
         f_.assign(d_.begin(), d_.end());  // rounds each to the nearest float
         std::vector<double>().swap(d_);
@@ -18,6 +49,7 @@ void Column::set_storage(Storage s) {
 }
 
 void Column::reserve(std::size_t n) {
+    materialize();
     if (is_f32())
         f_.reserve(n);
     else
@@ -25,6 +57,7 @@ void Column::reserve(std::size_t n) {
 }
 
 void Column::resize(std::size_t n, double fill) {
+    materialize();
     if (is_f32())
         f_.resize(n, static_cast<float>(fill));
     else
@@ -32,6 +65,8 @@ void Column::resize(std::size_t n, double fill) {
 }
 
 void Column::assign(std::size_t n, double v) {
+    map_.reset();  // replaced whole
+    map_n_ = 0;
     if (is_f32())
         f_.assign(n, static_cast<float>(v));
     else
@@ -39,39 +74,44 @@ void Column::assign(std::size_t n, double v) {
 }
 
 void Column::clear() noexcept {
+    map_.reset();
+    map_n_ = 0;
     d_.clear();
     f_.clear();
 }
 
 void Column::release() noexcept {
+    map_.reset();
+    map_n_ = 0;
     std::vector<double>().swap(d_);
     std::vector<float>().swap(f_);
 }
 
 void Column::append(const Column& other) {
+    materialize();
     if (is_f32()) {
         if (other.is_f32())
-            f_.insert(f_.end(), other.f_.begin(), other.f_.end());
+            f_.insert(f_.end(), other.fdata(), other.fdata() + other.size());
         else
-            f_.insert(f_.end(), other.d_.begin(), other.d_.end());  // rounds to float
+            f_.insert(f_.end(), other.ddata(), other.ddata() + other.size());  // rounds to float
     } else {
         if (other.is_f32())
-            d_.insert(d_.end(), other.f_.begin(), other.f_.end());
+            d_.insert(d_.end(), other.fdata(), other.fdata() + other.size());
         else
-            d_.insert(d_.end(), other.d_.begin(), other.d_.end());
+            d_.insert(d_.end(), other.ddata(), other.ddata() + other.size());
     }
 }
 
 void Column::copy_to(std::size_t first, std::size_t n, double* out) const noexcept {
     if (is_f32())
-        std::copy_n(f_.data() + first, n, out);
+        std::copy_n(fdata() + first, n, out);
     else
-        std::copy_n(d_.data() + first, n, out);
+        std::copy_n(ddata() + first, n, out);
 }
 
 std::vector<double> Column::to_vector() const {
-    if (!is_f32()) return d_;
-    return std::vector<double>(f_.begin(), f_.end());
+    if (!is_f32()) return std::vector<double>(ddata(), ddata() + size());
+    return std::vector<double>(fdata(), fdata() + size());
 }
 
 bool operator==(const Column& a, const Column& b) noexcept {

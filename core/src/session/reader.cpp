@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <system_error>
@@ -163,6 +165,24 @@ struct Chunk {
 // the decoded samples.
 constexpr std::uint64_t kPartBytes = std::uint64_t{8} << 20;
 
+// Columns beyond this many bytes are spilled to files and mapped (SessionBuilder::spill_above):
+// 1 GiB, or IMUWB_SPILL_MB; in IMUWB_SPILL_DIR, else /var/tmp (on disk where /tmp may be RAM).
+std::size_t spill_threshold() {
+    if (const char* e = std::getenv("IMUWB_SPILL_MB"); e && *e) {
+        char* end = nullptr;
+        const unsigned long long mb = std::strtoull(e, &end, 10);
+        if (end && *end == '\0') return static_cast<std::size_t>(mb) << 20;
+    }
+    return std::size_t{1} << 30;
+}
+
+std::filesystem::path spill_dir() {
+    if (const char* e = std::getenv("IMUWB_SPILL_DIR"); e && *e) return e;
+    std::error_code ec;
+    if (std::filesystem::is_directory("/var/tmp", ec)) return "/var/tmp";
+    return std::filesystem::temp_directory_path(ec);
+}
+
 }  // namespace
 
 LoadResult load_session(const std::filesystem::path& path, const ProgressFn& progress) {
@@ -183,7 +203,13 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
     const std::size_t threads = std::min<std::size_t>({2, hw, parts});
 
     SessionBuilder merged;
-    merged.reserve(static_cast<std::size_t>(file.size() / 128 + 16));  // ~140 bytes per YMR
+    const std::size_t spill = spill_threshold();
+    const auto expected = static_cast<std::size_t>(file.size() / 128 + 16);  // ~140 bytes a YMR
+    // Where the columns may pass the threshold, room for the rows up to it (float columns of
+    // about 40 bytes a row): after the first spill, the rows held reuse that memory.
+    constexpr std::size_t kRowBytesGuess = 40;
+    merged.reserve(spill == 0 ? expected : std::min(expected, spill / kRowBytesGuess + 1));
+    if (spill > 0) merged.spill_above(spill, spill_dir());
     scan::ReplayState st;
     std::uint64_t lines_total = 0, lines_good = 0, lines_bad = 0, markers = 0;
     std::uint64_t binary_undecoded = 0, other = 0, garbage_records = 0, garbage_bytes = 0;

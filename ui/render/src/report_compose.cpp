@@ -22,6 +22,7 @@ using detail::term_name;
 
 using detail::n;
 using detail::q;
+using detail::u;
 QString count(std::uint64_t v) {
     return QString::number(v);
 }
@@ -50,7 +51,7 @@ void metadata_section(Document& d, const session::Session& s, const pipeline::An
     // The channels, a few per row so that no row runs off the page.
     QStringList names;
     for (const auto& c : s.channels)
-        names << q(c.name + (c.unit.empty() ? "" : " [" + c.unit + "]"));
+        names << q(c.name) + (c.unit.empty() ? QString() : " [" + u(c.unit) + "]");
     for (qsizetype i = 0; i < names.size(); i += 6)
         row(i == 0 ? QString("channels (%1)").arg(names.size()) : QString(),
             names.mid(i, 6).join(", "));
@@ -101,7 +102,7 @@ void statistics_section(Document& d, const pipeline::AnalysisReport& r) {
     t.left_columns = {0, 1};
     for (const auto& c : r.channels) {
         const auto& s = c.stats;
-        t.rows.push_back({q(c.name), q(c.unit), QString::number(s.count), n(s.mean), n(s.stddev),
+        t.rows.push_back({q(c.name), u(c.unit), QString::number(s.count), n(s.mean), n(s.stddev),
                           n(s.min), n(s.max), s.quantiles_defined ? n(s.median) : "-",
                           s.shape_defined ? n(s.skewness, 4) : "-",
                           s.shape_defined ? n(s.excess_kurtosis, 4) : "-",
@@ -170,11 +171,11 @@ void noise_section(Document& d, const pipeline::AnalysisReport& r) {
                 const auto best = calib::best_estimate(np, term);
                 t.rows.push_back(
                     {q(c->name), QString(noise::symbol(term)) + " " + term_name(term, np.quantity),
-                     term_cell(f), term_cell(s), q(f.unit),
+                     term_cell(f), term_cell(s), u(f.unit),
                      best.resolved ? customary(best.value, best.unit, np.quantity, term) : "",
                      f.resolved ? n(f.tau_lo, 3) + " .. " + n(f.tau_hi, 3) : ""});
             }
-            minima << q(c->name) + ": sigma_min " + n(np.sigma_min, 4) + " " + q(c->unit) +
+            minima << q(c->name) + ": sigma_min " + n(np.sigma_min, 4) + " " + u(c->unit) +
                           " at tau " + n(np.tau_at_min, 4) + " s" +
                           (np.minimum_is_interior ? ""
                                                   : " (last point: the curve never flattens)") +
@@ -204,7 +205,7 @@ void datasheet_section(Document& d, const pipeline::AnalysisReport& r) {
                 t.rows.push_back({q(c.name),
                                   cmp.measured_name.empty() ? noise::to_string(cmp.spec.parameter)
                                                             : q(cmp.measured_name),
-                                  "-", n(cmp.spec.value, 4), q(cmp.spec.unit),
+                                  "-", n(cmp.spec.value, 4), u(cmp.spec.unit),
                                   cmp.spec.limit == noise::SpecLimit::Max ? "max" : "typical", "-",
                                   "not compared"});
                 texts << q(c.name + ": " + noise::to_string(cmp.spec.parameter) +
@@ -214,7 +215,7 @@ void datasheet_section(Document& d, const pipeline::AnalysisReport& r) {
             t.rows.push_back(
                 {q(c.name), q(cmp.measured_name),
                  n(cmp.measured_in_spec_unit, 4) + " +- " + n(cmp.measured_sigma_in_spec_unit, 2),
-                 n(cmp.spec.value, 4), q(cmp.spec.unit),
+                 n(cmp.spec.value, 4), u(cmp.spec.unit),
                  cmp.spec.limit == noise::SpecLimit::Max ? "max" : "typical", n(cmp.ratio, 4),
                  q(noise::verdict_label(cmp))});
             texts << q(c.name + ": " + cmp.text);

@@ -14,6 +14,7 @@ namespace {
 
 using detail::n;
 using detail::q;
+using detail::u;
 
 }  // namespace
 
@@ -92,7 +93,7 @@ void series_section(Document& d, const session::Session& s, const pipeline::Anal
             Plot p;
             p.title = q(c.name) + " over time";
             p.x.label = "time (s)";
-            p.y.label = q(c.name + " (" + c.unit + ")");
+            p.y.label = q(c.name) + " (" + u(c.unit) + ")";
             const session::DoubleView v(ch->values, first, count_n);
             auto ser = decimate_minmax(std::span(s.time_s).subspan(first, count_n), v.span(),
                                        o.time_series_buckets);
@@ -105,7 +106,7 @@ void series_section(Document& d, const session::Session& s, const pipeline::Anal
         if (o.histograms && !c.histogram.counts.empty()) {
             Plot h;
             h.title = q(c.name) + " histogram (" + analysis::to_string(c.histogram.rule) + ")";
-            h.x.label = q(c.name + " (" + c.unit + ")");
+            h.x.label = q(c.name) + " (" + u(c.unit) + ")";
             h.y.label = "count";
             HistogramSeries hs;
             hs.lo = c.histogram.lo;
@@ -209,7 +210,7 @@ void allan_section(Document& d, const pipeline::AnalysisReport& r) {
         p.title = q(g.sensor) + ": " + analysis::to_string(first.allan.estimator) + ", " +
                   n(100 * first.allan.ci_level, 3) + " % intervals";
         p.x.label = "tau (s)";
-        p.y.label = "sigma(tau) (" + q(unit) + ")";
+        p.y.label = "sigma(tau) (" + u(unit) + ")";
         p.x.scale = p.y.scale = AxisScale::Log;
         d.plots({std::move(p)}, 95,
                 "Error bars: chi-square intervals with the Greenhall-Riley edf; dashed lines: the "

@@ -15,6 +15,7 @@ using detail::sensor_groups;
 using detail::term_name;
 
 using detail::q;
+using detail::u;
 
 // The comparison verdicts of one datasheet parameter over a sensor's axes.
 struct Compared {
@@ -112,7 +113,7 @@ QStringList plain_language_reading(const pipeline::AnalysisReport& r) {
             if (best > 0) {
                 const QString cu = customary(best, unit, qty, t);
                 QString s = name + (t == noise::Term::BiasInstability ? " (Allan minimum) " : " ") +
-                            format_number(best, 3) + " " + q(unit) +
+                            format_number(best, 3) + " " + u(unit) +
                             (cu.isEmpty() ? QString() : " = " + cu) + " at most (" + q(best_ch) +
                             ")";
                 if (unresolved > 0)

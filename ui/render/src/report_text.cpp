@@ -54,7 +54,8 @@ QString customary(double si_value, const std::string& si_unit, noise::SensorQuan
     const char* u = noise::customary_unit(q, t);
     if (!u || si_unit.empty()) return {};
     try {
-        return format_number(noise::convert(si_value, si_unit, u), 4) + " " + u;
+        return format_number(noise::convert(si_value, si_unit, u), 4) + " " +
+               QString::fromStdString(noise::unit_display(u));
     } catch (const std::exception&) {
         return {};
     }

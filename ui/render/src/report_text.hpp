@@ -6,6 +6,7 @@
 #include <QString>
 
 #include "imuwb/noise/noise_params.hpp"
+#include "imuwb/noise/units.hpp"
 #include "imuwb/pipeline/analyze.hpp"
 #include "imuwb/render/report.hpp"
 
@@ -17,6 +18,10 @@ inline QString q(const std::string& s) {
 }
 inline QString n(double v, int digits = 6) {
     return format_number(v, digits);
+}
+// A unit as the reader reads it ("rad/s/√Hz", "m/s²": noise::unit_display, the one home).
+inline QString u(const std::string& unit) {
+    return QString::fromStdString(noise::unit_display(unit));
 }
 
 // "gyro", "accel", "mag" (the prefix of the channel name before '_'), or the whole name.

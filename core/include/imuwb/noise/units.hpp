@@ -72,4 +72,16 @@ struct Quantity {
 // Formats a number with `digits` significant digits (%g style).
 std::string format_number(double v, int digits = 6);
 
+// The one home of unit text as a reader reads it (the GUI, the report, the LaTeX export).
+// A unit string (ASCII or the UTF-8 spellings Unit::parse takes, with any SI prefix) in UTF-8:
+// "rad/s/√Hz", "m/s²", "°/√h", "µT", "µg/√Hz"; a prefixed degree stays "mdeg". What it
+// returns parses back to the same unit. Text that is no unit is returned as it is.
+std::string unit_display(std::string_view unit);
+// The same unit as LaTeX math: "$\mathrm{rad/s/\sqrt{Hz}}$", "$\mathrm{m/s^{2}}$",
+// "$\mathrm{{}^{\circ}/\sqrt{h}}$", "$\mathrm{\mu T}$".
+std::string unit_latex(std::string_view unit);
+// A number with `digits` significant digits as LaTeX math, a power of ten instead of
+// e-notation: "$1.2\times10^{-5}$", "$0.21$".
+std::string number_latex(double v, int digits = 6);
+
 }  // namespace imuwb::noise

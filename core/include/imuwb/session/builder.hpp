@@ -21,6 +21,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <initializer_list>
 #include <string>
 #include <string_view>
@@ -71,6 +72,16 @@ class SessionBuilder {
     // parts of a file in parallel and put them back together in file order.
     void append(SessionBuilder&& other);
 
+    // Spilling, for sessions too large for memory (issue 15: a day at 800 Hz is 3 GB of
+    // columns): once the columns held exceed `bytes`, every append() writes the rows so far to
+    // one unnamed file per channel in `dir` (O_TMPFILE: nothing is left behind) and keeps only
+    // what follows; finish() maps the files, and the session's columns read from the mappings
+    // (Column::mapped). 0: never (the default). Throws std::runtime_error naming the folder when
+    // a file cannot be made or written.
+    void spill_above(std::size_t bytes, std::filesystem::path dir);
+    // Rows written to the spill files so far.
+    std::size_t spilled_rows() const noexcept { return spilled_rows_; }
+
     // Fixes the nominal rate instead of measuring it (e.g. an assumed 40 Hz).
     void set_nominal_rate(double hz) noexcept { given_rate_hz_ = hz; }
     // The times were made here from a rate (no time in the source): the rate is `hz` and there
@@ -103,6 +114,15 @@ class SessionBuilder {
     const Column* sensor_counts() const noexcept;
     void set(std::size_t col, double v);
     void begin_row(double time_s);
+    // Rows of the channels held in memory (the rest are in the spill files).
+    std::size_t memory_rows() const noexcept { return time_.size() - spilled_rows_; }
+    std::size_t memory_bytes() const noexcept;
+    // Writes every channel's rows held in memory to its spill file and clears them.
+    void spill_rows();
+    // A new channel's spill file, with NaN for the rows already spilled.
+    void open_spill(std::size_t col);
+    // The session's columns from the spill files (after the last spill_rows()).
+    void map_spilled();
 
     enum class Slot : int {
         GyroX,
@@ -154,6 +174,21 @@ class SessionBuilder {
     double given_rate_hz_ = 0.0;
     bool made_time_base_ = false;
     Column::Storage sample_storage_ = Column::Storage::F64;
+    // Spilling (spill_above).
+    struct SpillFile {
+        int fd = -1;
+        SpillFile() = default;
+        explicit SpillFile(int f) : fd(f) {}
+        SpillFile(SpillFile&& o) noexcept : fd(o.fd) { o.fd = -1; }
+        SpillFile& operator=(SpillFile&& o) noexcept;
+        SpillFile(const SpillFile&) = delete;
+        SpillFile& operator=(const SpillFile&) = delete;
+        ~SpillFile();
+    };
+    std::size_t spill_bytes_ = 0;
+    std::filesystem::path spill_dir_;
+    std::size_t spilled_rows_ = 0;
+    std::vector<SpillFile> spill_;  // per channel while spilling
 };
 
 // The checks finish() runs, usable on any time column (seconds). Fills rate (if `given_hz` <= 0,
