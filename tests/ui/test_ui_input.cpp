@@ -56,6 +56,17 @@ bool wait_analysed(MainWindow& w, const std::filesystem::path& p) {
         kLoadTimeoutMs);
 }
 
+// The window at 1280x720 on screen with `p` opened and analysed.
+::testing::AssertionResult show_analysed(MainWindow& w, const std::filesystem::path& p) {
+    w.resize(1280, 720);
+    w.show();
+    if (!QTest::qWaitForWindowExposed(&w)) return ::testing::AssertionFailure() << "not exposed";
+    w.openFile(QString::fromStdString(p.string()));
+    if (!wait_analysed(w, p))
+        return ::testing::AssertionFailure() << p << ": " << w.statusText().toStdString();
+    return ::testing::AssertionSuccess();
+}
+
 void wheel(QWidget* target, QPoint at, int clicks) {
     QWheelEvent e(QPointF(at), QPointF(target->mapToGlobal(at)), QPoint(), QPoint(0, 120 * clicks),
                   Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
@@ -258,11 +269,7 @@ TEST(UserInput, ShiftDragOnATimePlotSetsTheAnalysisRange) {
     imuwb::test::ui_app();
     IMUWB_REQUIRE_SHARED(mat, "matlab/stationary_imu_data.mat");
     MainWindow w(nullptr, analysis_only());
-    w.resize(1280, 720);
-    w.show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-    w.openFile(QString::fromStdString(mat.string()));
-    ASSERT_TRUE(wait_analysed(w, mat)) << w.statusText().toStdString();
+    ASSERT_TRUE(show_analysed(w, mat));
     w.tabs()->setCurrentWidget(w.overview());
     const auto plots = shown_plots(w);
     ASSERT_FALSE(plots.empty());
@@ -305,11 +312,7 @@ TEST(UserInput, APlotPerAxisGivesEveryAxisItsOwnScaleInItsColourOnTheLinkedSpan)
     imuwb::test::ui_app();
     IMUWB_REQUIRE_SHARED(txt, "vnymr-course-sample/imu_data.txt");
     MainWindow w(nullptr, analysis_only());
-    w.resize(1280, 720);
-    w.show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-    w.openFile(QString::fromStdString(txt.string()));
-    ASSERT_TRUE(wait_analysed(w, txt)) << w.statusText().toStdString();
+    ASSERT_TRUE(show_analysed(w, txt));
     auto* per_axis = w.findChild<QCheckBox*>(QStringLiteral("overviewPlotPerAxis"));
     auto* offsets = w.findChild<QCheckBox*>(QStringLiteral("overviewRemoveOffsets"));
     ASSERT_TRUE(per_axis && offsets);
