@@ -137,7 +137,8 @@ TEST(UnitText, ScreenSpellingsAreUnicodeAndParseBackToTheSameUnit) {
         {"m/s/sqrt(h)", "m/s/\u221ah"},
         {"rad/s^2", "rad/s\u00b2"},
         {"T", "T"},
-        {"mg", "mg"}};
+        {"mg", "mg"},
+        {"T*s", "T\u00b7s"}};
     for (const auto& [ascii, shown] : known) {
         EXPECT_EQ(unit_display(ascii), shown) << ascii;
         EXPECT_EQ(unit_display(shown), shown) << "idempotent: " << ascii;
@@ -158,6 +159,7 @@ TEST(UnitText, LatexIsMathNotTypewriterText) {
     EXPECT_EQ(unit_latex("m/s^2"), "$\\mathrm{m/s^{2}}$");
     EXPECT_EQ(unit_latex("deg/sqrt(h)"), "$\\mathrm{{}^{\\circ}/\\sqrt{h}}$");
     EXPECT_EQ(unit_latex("uT"), "$\\mathrm{\\mu T}$");
+    EXPECT_EQ(unit_latex("T*s"), "$\\mathrm{T\\cdot s}$");
     EXPECT_EQ(unit_latex("m/s\u00b2"), "$\\mathrm{m/s^{2}}$") << "from the screen's spelling";
     EXPECT_EQ(unit_latex("a_b"), "a\\_b") << "no unit: escaped text";
     EXPECT_EQ(number_latex(1.2e-5, 4), "$1.2\\times10^{-5}$");

@@ -71,3 +71,21 @@ TEST(SpilledSession, IsAnalysedExactlyAsOneHeldInMemory) {
     ASSERT_EQ(rb.status, imuwb::Status::Ok) << rb.message;
     EXPECT_EQ(imuwb::pipeline::to_json(ra).dump(), imuwb::pipeline::to_json(rb).dump());
 }
+
+// A spill folder that cannot take the files: the load fails with a message naming it, and
+// nothing crashes (the spill runs in the reader's worker threads).
+TEST(SpilledSession, AFolderThatCannotTakeTheFilesIsAnErrorNamingIt) {
+    const auto dir = imuwb::test::scratch_dir("spill_unwritable");
+    const auto path = dir / "ymr.imuwb";
+    imuwb::sim::SimOptions o;
+    o.rate_hz = 200;
+    o.baud = 921600;
+    const auto sim = imuwb::sim::write_simulated_session(path, o, 300.0);  // 3 MB of columns
+    ASSERT_TRUE(sim.ok()) << sim.message;
+    ScopedEnv mb("IMUWB_SPILL_MB", "1");
+    ScopedEnv where("IMUWB_SPILL_DIR", "/nonexistent/imuwb-spill");
+    const auto r = imuwb::session::load_session(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.message.find("/nonexistent/imuwb-spill"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find(path.string()), std::string::npos) << r.message;
+}

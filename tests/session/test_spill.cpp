@@ -8,9 +8,11 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -77,8 +79,10 @@ Session build(std::size_t spill_bytes, std::size_t* spilled = nullptr) {
 TEST(ColumnMapped, ReadsTheFileAndCopiesItBackBeforeAnyChange) {
     const std::vector<float> v = {0.5f, -1.25f, 3.0e-5f, std::numeric_limits<float>::quiet_NaN()};
     const auto dir = imuwb::test::scratch_dir("column_mapped");
-    int fd = ::open(dir.c_str(), O_TMPFILE | O_RDWR, 0600);
+    std::string name = (dir / "column-XXXXXX").string();
+    const int fd = ::mkstemp(name.data());
     ASSERT_GE(fd, 0) << dir;
+    ::unlink(name.c_str());  // the descriptor and then the mapping keep it
     ASSERT_EQ(::write(fd, v.data(), v.size() * sizeof(float)),
               static_cast<ssize_t>(v.size() * sizeof(float)));
     void* p = ::mmap(nullptr, v.size() * sizeof(float), PROT_READ, MAP_SHARED, fd, 0);

@@ -28,6 +28,9 @@ std::string ascii(std::string_view in) {
         } else if (rest.starts_with("\xC2\xB3")) {
             s += "^3";
             i += 2;
+        } else if (rest.starts_with("\xC2\xB7")) {
+            s += '*';
+            i += 2;
         } else if (rest.starts_with("\xE2\x88\x9A")) {
             std::size_t end = in.find('/', i + 3);
             if (end == std::string_view::npos) end = in.size();
@@ -106,7 +109,10 @@ std::string unit_display(std::string_view unit) {
         if (!out.empty()) out += '/';
         if (f.root) out += "\xE2\x88\x9A";
         if (f.prefix == "u") out += "\xC2\xB5";
-        out += f.name == "deg" ? std::string("\xC2\xB0") : f.name;
+        std::string name = f.name == "deg" ? std::string("\xC2\xB0") : f.name;
+        for (std::size_t k = name.find('*'); k != std::string::npos; k = name.find('*', k))
+            name.replace(k, 1, "\xC2\xB7");  // T*s: T·s
+        out += name;
         if (f.power == "2")
             out += "\xC2\xB2";
         else if (f.power == "3")
@@ -130,8 +136,10 @@ std::string unit_latex(std::string_view unit) {
     std::string out;
     for (const Factor& f : factors(a)) {
         if (!out.empty()) out += '/';
-        std::string body = (f.prefix == "u" ? "\\mu " : "") +
-                           (f.name == "deg" ? std::string("{}^{\\circ}") : f.name);
+        std::string name = f.name == "deg" ? std::string("{}^{\\circ}") : f.name;
+        for (std::size_t k = name.find('*'); k != std::string::npos; k = name.find('*', k))
+            name.replace(k, 1, "\\cdot ");
+        std::string body = (f.prefix == "u" ? "\\mu " : "") + name;
         if (f.root) body = "\\sqrt{" + body + "}";
         if (!f.power.empty()) body += "^{" + f.power + "}";
         out += body;

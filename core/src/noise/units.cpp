@@ -97,6 +97,7 @@ std::string normalise(std::string_view in) {
     replace_all("\xE2\x88\x9A", "sqrt ");  // square root sign, applies to the next factor
     replace_all("\xC2\xB2", "^2");
     replace_all("\xC2\xB3", "^3");
+    replace_all("\xC2\xB7", "*");  // middle dot: a product
     return s;
 }
 

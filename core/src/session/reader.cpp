@@ -246,7 +246,12 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
             m["line"] = base + m["line"].get<std::uint64_t>();
             marker_list.push_back(std::move(m));
         }
-        merged.append(std::move(c.builder));
+        try {
+            merged.append(std::move(c.builder));  // may spill (spill_above): may throw
+        } catch (const std::exception& e) {
+            if (read_error.empty()) read_error = path.string() + ": " + e.what();
+            cancelled = true;  // the other workers stop at their next part
+        }
     };
     // The calling thread is one of the workers and the only one that reports progress.
     auto work = [&](bool reports) {
@@ -293,8 +298,8 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
         for (auto& h : helpers)
             h.join();
     }
-    if (cancelled) return load_cancelled();
     if (!read_error.empty()) return load_error(read_error);
+    if (cancelled) return load_cancelled();
     scan::finish(path, st, info, report);
     use_configured_rate(merged, info.meta, report);
     report.lines_total = lines_total;
@@ -325,7 +330,11 @@ LoadResult load_session(const std::filesystem::path& path, const ProgressFn& pro
                                       ": the #END trailer has fields of the wrong type");
         }
     LoadResult out;
-    out.session = merged.finish(std::move(report));
+    try {
+        out.session = merged.finish(std::move(report));  // maps what was spilled
+    } catch (const std::exception& e) {
+        return load_error(path.string() + ": " + e.what());
+    }
     Session& s = out.session;
     s.source_path = path.string();
     s.metadata = info.meta;
