@@ -31,8 +31,10 @@ QApplication& app() {
     static int argc = 1;
     static char name[] = "bench_ui_zoom";
     static char* argv[] = {name, nullptr};
-    static QApplication a(argc, argv);
-    return a;
+    // Never destroyed: a QApplication among the statics destroyed at exit crashed there
+    // (QPointingDevice outliving its application), as the GUI tests' does not.
+    static QApplication* a = new QApplication(argc, argv);
+    return *a;
 }
 
 std::shared_ptr<const imuwb::session::Session> session_200hz(std::size_t hours, bool f32) {
