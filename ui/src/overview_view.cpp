@@ -242,10 +242,14 @@ void OverviewView::rebuildPlots() {
         const auto names = group_channels(g);
         if (session_) {
             for (std::size_t k = 0; k < names.size(); ++k)
-                if (const auto* c = session_->find(names[k]))
+                if (const auto* c = session_->find(names[k])) {
                     traces.push_back({axis_label(names[k]),
                                       Decimator(session_->time_s, c->values.samples()), session_,
                                       0.0, static_cast<int>(k)});
+                    // A spilled column's pages back to its file once its pyramid is built: a
+                    // zoom reads only the stretch it shows.
+                    c->values.drop_resident();
+                }
         }
         // Together in the group's plot, or each in its axis' plot (the others emptied: no
         // plot keeps a trace of a session it does not show).
