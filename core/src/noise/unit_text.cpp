@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "imuwb/noise/units.hpp"
@@ -11,34 +12,32 @@ namespace imuwb::noise {
 
 namespace {
 
-// The UTF-8 spellings back to ASCII ("√Hz" to "sqrt(Hz)"), as far as the next '/'.
+// The UTF-8 spellings Unit::parse takes, and their ASCII ones.
+constexpr std::pair<std::string_view, std::string_view> kSpellings[] = {
+    {"\xC2\xB0", "deg"}, {"\xC2\xB5", "u"},  {"\xCE\xBC", "u"},
+    {"\xC2\xB2", "^2"},  {"\xC2\xB3", "^3"}, {"\xC2\xB7", "*"}};
+
+// The UTF-8 spellings back to ASCII ("√Hz" to "sqrt(Hz)", as far as the next '/').
 std::string ascii(std::string_view in) {
     std::string s;
     for (std::size_t i = 0; i < in.size();) {
         const std::string_view rest = in.substr(i);
-        if (rest.starts_with("\xC2\xB0")) {
-            s += "deg";
-            i += 2;
-        } else if (rest.starts_with("\xC2\xB5") || rest.starts_with("\xCE\xBC")) {
-            s += 'u';
-            i += 2;
-        } else if (rest.starts_with("\xC2\xB2")) {
-            s += "^2";
-            i += 2;
-        } else if (rest.starts_with("\xC2\xB3")) {
-            s += "^3";
-            i += 2;
-        } else if (rest.starts_with("\xC2\xB7")) {
-            s += '*';
-            i += 2;
-        } else if (rest.starts_with("\xE2\x88\x9A")) {
+        if (rest.starts_with("\xE2\x88\x9A")) {
             std::size_t end = in.find('/', i + 3);
             if (end == std::string_view::npos) end = in.size();
             s += "sqrt(" + std::string(in.substr(i + 3, end - i - 3)) + ")";
             i = end;
-        } else {
-            s += in[i++];
+            continue;
         }
+        bool replaced = false;
+        for (const auto& [utf8, plain] : kSpellings)
+            if (rest.starts_with(utf8)) {
+                s += plain;
+                i += utf8.size();
+                replaced = true;
+                break;
+            }
+        if (!replaced) s += in[i++];
     }
     return s;
 }
