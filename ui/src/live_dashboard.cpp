@@ -57,7 +57,7 @@ LiveDashboard::LiveDashboard(QWidget* parent) : QWidget(parent) {
     offsets_ = new QCheckBox(tr("&Offsets removed"));
     offsets_->setObjectName(QStringLiteral("liveRemoveOffsets"));
     offsets_->setToolTip(
-        tr("Draw each axis about its mean over the window (named in the legend), so that the "
+        tr("Draw each axis about its mean over the window (named in the plot's title), so that the "
            "noise of every axis shows on one scale"));
     offsets_->setChecked(true);
     bar->addWidget(new QLabel(tr("Window")));
@@ -186,7 +186,7 @@ bool LiveDashboard::offsetsRemoved() const {
     return offsets_->isChecked();
 }
 
-void LiveDashboard::updateOffsets(const LiveBuffer& buffer, double t0) {
+void LiveDashboard::updateOffsets(const std::array<LiveBuffer::Stats, LiveBuffer::kChannels>& st) {
     for (auto& [g, gp] : plots_) {
         const auto names = group_channels(g);
         const QString unit = gp.unit->currentText();
@@ -195,8 +195,7 @@ void LiveDashboard::updateOffsets(const LiveBuffer& buffer, double t0) {
         for (std::size_t i = 0; i < 3; ++i) {
             double off = 0.0;
             if (offsets_->isChecked())
-                if (const auto st = buffer.stats(first_channel(g) + i, t0); st.count > 0)
-                    off = st.mean;
+                if (const auto& s = st[first_channel(g) + i]; s.count > 0) off = s.mean;
             gp.offset[i] = off;
             if (off != 0.0) means.append(offset_name(axis_label(names[i]), off * k, unit));
         }
@@ -342,14 +341,18 @@ void LiveDashboard::updateStatistics(const LiveBuffer& buffer, int part) {
         continueHistogram(buffer, false);
         return;
     }
-    updateOffsets(buffer, t0);
+    // Every channel's window once: for the offsets and for the table.
+    std::array<LiveBuffer::Stats, LiveBuffer::kChannels> all;
+    for (std::size_t c = 0; c < all.size(); ++c)
+        all[c] = buffer.stats(c, t0);
+    updateOffsets(all);
     int row = 0;
     for (Group g : kGroups) {
         const auto names = group_channels(g);
         const QString unit = plots_.at(g).unit->currentText();
         const double k = scale(g);
         for (int i = 0; i < 3; ++i) {
-            const auto st = buffer.stats(first_channel(g) + static_cast<std::size_t>(i), t0);
+            const auto& st = all[first_channel(g) + static_cast<std::size_t>(i)];
             const QStringList cells = {QString::fromStdString(names[static_cast<std::size_t>(i)]),
                                        unit,
                                        num(st.mean * k),

@@ -65,7 +65,7 @@ class LiveDashboard : public QWidget {
         QStringList means;  // "z + 9.773 m/s²" of each axis drawn about its mean, for the title
     };
     // The offsets and legend names from the window's means (with the table, twice a second).
-    void updateOffsets(const LiveBuffer& buffer, double t0);
+    void updateOffsets(const std::array<LiveBuffer::Stats, LiveBuffer::kChannels>& stats);
     // The plot's title: the group, then the means removed, reflowed into the lines its width
     // needs (the legend beside a 260 px plot at 1024x700 cut "x + 185.2 m..."; it names only
     // the axes now). On every change of the means and of the plot's size.
