@@ -67,6 +67,29 @@ imuwb_core_library(bag2 DEPS imuwb_session SQLite::SQLite3 PkgConfig::ZSTD PkgCo
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 imuwb_core_library(matlab DEPS imuwb_session PkgConfig::MATIO PkgConfig::HDF5 ZLIB::ZLIB FUZZED)
 imuwb_core_library(io DEPS imuwb_session imuwb_bag1 imuwb_bag2 imuwb_matlab)
+# The column cache's key holds a hash of every loader's sources (cmake/DecodersHash.cmake): a
+# cache written by a build that decodes differently is stale.
+set(decoder_files "")
+foreach(area protocol session bag1 bag2 matlab io)
+  file(GLOB_RECURSE area_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/* ${CMAKE_CURRENT_SOURCE_DIR}/include/imuwb/${area}/*)
+  list(APPEND decoder_files ${area_files})
+endforeach()
+list(REMOVE_ITEM decoder_files src/io/cached_open.cpp)  # the hash's user, not a loader
+list(SORT decoder_files)
+string(REPLACE ";" "\n" decoder_lines "${decoder_files}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/decoders.txt CONTENT "${decoder_lines}\n")
+list(TRANSFORM decoder_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE decoder_paths)
+set(decoders_hash_hpp ${CMAKE_CURRENT_BINARY_DIR}/generated/imuwb_decoders_hash.hpp)
+add_custom_command(OUTPUT ${decoders_hash_hpp}
+  COMMAND ${CMAKE_COMMAND} -DLIST=${CMAKE_CURRENT_BINARY_DIR}/decoders.txt
+          -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${decoders_hash_hpp}
+          -P ${PROJECT_SOURCE_DIR}/cmake/DecodersHash.cmake
+  DEPENDS ${decoder_paths} ${CMAKE_CURRENT_BINARY_DIR}/decoders.txt
+          ${PROJECT_SOURCE_DIR}/cmake/DecodersHash.cmake
+  COMMENT "Hashing the loaders' sources for the column cache's key" VERBATIM)
+target_sources(imuwb_io PRIVATE ${decoders_hash_hpp})
+target_include_directories(imuwb_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Statistics + Allan + noise parameters + datasheet comparison of a whole session (CLI, GUI, report).
 imuwb_core_library(pipeline DEPS imuwb_session imuwb_analysis imuwb_noise Threads::Threads)
 

@@ -167,6 +167,7 @@ int describe_session(const std::string& path, double rate, const Args& args, Io&
         print_errors(io.out, c);
     }
     if (!rep.closed_cleanly) io.out << "recording: NOT closed cleanly (crash or kill)\n";
+    if (!rep.column_cache.empty()) io.out << "column cache: " << rep.column_cache << "\n";
     for (const auto& w : session::collapse_warnings(rep.warnings))
         io.out << "warning: " << w << "\n";
     return kExitOk;

@@ -186,3 +186,26 @@ TEST(NoiseIdB1, BoundariesAndRn) {
     EXPECT_FALSE(ia::identify_noise_b1(1.0, 1, 0.5, 1000, 2).known);
     EXPECT_FALSE(ia::identify_noise_b1(NAN, 7, 0.5, 1000, 2).known);
 }
+
+// b1_needs_rn says where identify_noise_b1 reads R(n): everywhere else any rn (NaN included)
+// gives the same identification, so the MVAR pass that R(n) costs can be left out there.
+TEST(NoiseIdB1, NeedsRnExactlyWhereRnChangesTheCall) {
+    std::size_t needed = 0, not_needed = 0;
+    for (const std::int64_t M : {2, 3, 5, 9, 17, 29}) {
+        for (double b1 = 0.05; b1 < 40.0; b1 *= 1.07) {
+            const bool needs = imuwb::analysis::b1_needs_rn(b1, M, 1000, 2);
+            const auto base = imuwb::analysis::identify_noise_b1(b1, M, NAN, 1000, 2);
+            bool changes = false;
+            for (const double rn : {1e-4, 2e-3, 0.05, 0.3, 0.5, 2.0}) {
+                const auto id = imuwb::analysis::identify_noise_b1(b1, M, rn, 1000, 2);
+                changes = changes || id.alpha != base.alpha || id.known != base.known;
+            }
+            EXPECT_EQ(needs, changes) << "M " << M << " b1 " << b1;
+            (needs ? needed : not_needed) += 1;
+        }
+    }
+    EXPECT_GT(needed, 10u);  // both sides of the rule were tried
+    EXPECT_GT(not_needed, 10u);
+    EXPECT_FALSE(imuwb::analysis::b1_needs_rn(NAN, 5, 1000, 2));
+    EXPECT_FALSE(imuwb::analysis::b1_needs_rn(0.1, 1, 1000, 2));
+}

@@ -222,6 +222,8 @@ void MainWindow::showSessionInfo() {
     for (const auto& c : s->channels)
         chans << QString::fromStdString(c.name);
     lines << tr("channels: %1").arg(chans.join(QStringLiteral(", ")));
+    if (!r.column_cache.empty())
+        lines << tr("column cache: %1").arg(QString::fromStdString(r.column_cache));
     bool names_an_option = false;
     for (const auto& w : session::collapse_warnings(r.warnings)) {
         lines << tr("warning: %1").arg(QString::fromStdString(w));

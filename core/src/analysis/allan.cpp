@@ -130,10 +130,11 @@ bool few_for_lag1(InputKind input, std::size_t n, std::int64_t m) {
     return n == 0 || (n - 1) / um + 1 < kLag1MinPoints;
 }
 
-// B1 and R(n) at m on phase points x (the tau's factor cancels in both ratios). false only when
-// cancelled; out.have stays false where OAVAR is undefined or zero. `oadev_sum`: OADEV's sum of
-// squares at m when the run has it already (the run's estimator is OADEV), else computed here.
-bool b1_stats(std::span<const double> x, std::int64_t m, WorkMeter& meter, B1Stats& out,
+// B1 and R(n) at m on phase points x (the tau's factor cancels in both ratios); R(n) only where
+// identify_noise_b1 with `dmax` reads it (rn stays NaN elsewhere). false only when cancelled;
+// out.have stays false where OAVAR is undefined or zero. `oadev_sum`: OADEV's sum of squares at m
+// when the run has it already (the run's estimator is OADEV), else computed here.
+bool b1_stats(std::span<const double> x, std::int64_t m, int dmax, WorkMeter& meter, B1Stats& out,
               const long double* oadev_sum = nullptr) {
     const auto np = static_cast<std::int64_t>(x.size());
     const std::int64_t M = (np - 1) / m;
@@ -163,6 +164,8 @@ bool b1_stats(std::span<const double> x, std::int64_t m, WorkMeter& meter, B1Sta
     out.b1 = var / avar;
     out.have = true;
     const std::int64_t n_mvar = term_count(Estimator::MDEV, m, np);
+    // R(n) only where B1 will read it (phase noise); elsewhere its MVAR pass is counted as done.
+    if (n_mvar >= 1 && !b1_needs_rn(out.b1, M, m, dmax)) return meter.add(n_mvar + m);
     if (n_mvar >= 1) {
         long double msum = 0.0L;
         if (!detail::sum_squares(Estimator::MDEV, x, m, meter, msum)) return false;
@@ -265,7 +268,7 @@ AllanResult compute_allan(Samples data, const AllanOptions& o, const ProgressFn&
                 p.dev = std::sqrt(std::max(0.0, var));
                 if (o.estimator == Estimator::TDEV) p.dev *= p.tau / std::sqrt(3.0);
                 if (o.confidence && few_for_lag1(o.input, data.size(), p.m))
-                    return b1_stats(x, p.m, meter, b1[i],
+                    return b1_stats(x, p.m, noise_id_dmax(o.estimator), meter, b1[i],
                                     o.estimator == Estimator::OADEV ? &sum : nullptr);
                 return true;
             };

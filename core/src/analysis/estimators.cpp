@@ -162,8 +162,14 @@ bool sum_squares(Estimator e, std::span<const double> x, std::int64_t m, WorkMet
     return true;
 }
 
-bool sum_oadev_batch(std::span<const double> x, std::span<const std::int64_t> m, WorkMeter& meter,
-                     std::span<long double> sums) {
+namespace {
+
+// sum_oadev_batch's body, compiled twice: for the baseline x86-64 (SSE2: two lanes an
+// instruction) and for AVX2 (four), chosen at run time. Each of the four sums adds its own terms
+// in the same order either way, and neither build contracts to FMA, so both give the same bits.
+[[gnu::always_inline]] inline bool oadev_batch_body(std::span<const double> x,
+                                                    std::span<const std::int64_t> m,
+                                                    WorkMeter& meter, std::span<long double> sums) {
     const auto np = static_cast<std::int64_t>(x.size());
     std::vector<std::int64_t> n(m.size());
     std::vector<long double> total(m.size(), 0.0L);
@@ -205,6 +211,31 @@ bool sum_oadev_batch(std::span<const double> x, std::span<const std::int64_t> m,
         if (n[j] >= 1) sums[j] += total[j];
     }
     return true;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2"))) bool oadev_batch_avx2(std::span<const double> x,
+                                                      std::span<const std::int64_t> m,
+                                                      WorkMeter& meter,
+                                                      std::span<long double> sums) {
+    return oadev_batch_body(x, m, meter, sums);
+}
+#endif
+
+bool oadev_batch_base(std::span<const double> x, std::span<const std::int64_t> m, WorkMeter& meter,
+                      std::span<long double> sums) {
+    return oadev_batch_body(x, m, meter, sums);
+}
+
+}  // namespace
+
+bool sum_oadev_batch(std::span<const double> x, std::span<const std::int64_t> m, WorkMeter& meter,
+                     std::span<long double> sums) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) return oadev_batch_avx2(x, m, meter, sums);
+#endif
+    return oadev_batch_base(x, m, meter, sums);
 }
 
 double variance_from_sum(Estimator e, long double sum, std::int64_t n, std::int64_t m, double tau) {

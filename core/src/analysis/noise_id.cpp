@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "imuwb/analysis/uncertainty.hpp"
@@ -144,16 +145,33 @@ double b1_theory(std::int64_t M, int mu) {
     }
 }
 
-NoiseId identify_noise_b1(double b1, std::int64_t M, double rn, std::int64_t m, int dmax) {
-    if (M < 2 || m < 1 || dmax < 1 || !std::isfinite(b1) || !(b1 > 0)) return {};
-    // From the steepest (mu = 2) down: above the geometric mean of two neighbours' theory, the
-    // upper one.
+namespace {
+
+bool b1_valid(double b1, std::int64_t M, std::int64_t m, int dmax) {
+    return M >= 2 && m >= 1 && dmax >= 1 && std::isfinite(b1) && b1 > 0;
+}
+
+// The mu B1 calls, from the steepest (mu = 2) down: above the geometric mean of two neighbours'
+// theory, the upper one; none below white FM's (phase noise).
+std::optional<int> b1_mu(double b1, std::int64_t M) {
     for (int mu = 2; mu >= -1; --mu) {
         const double boundary = std::sqrt(b1_theory(M, mu) * b1_theory(M, mu - 1));
-        if (b1 > boundary) {
-            const int alpha = -mu - 1;
-            return {std::clamp(alpha, 2 - 2 * dmax, 2), true};
-        }
+        if (b1 > boundary) return mu;
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
+bool b1_needs_rn(double b1, std::int64_t M, std::int64_t m, int dmax) {
+    return b1_valid(b1, M, m, dmax) && !b1_mu(b1, M);
+}
+
+NoiseId identify_noise_b1(double b1, std::int64_t M, double rn, std::int64_t m, int dmax) {
+    if (!b1_valid(b1, M, m, dmax)) return {};
+    if (const std::optional<int> mu = b1_mu(b1, M)) {
+        const int alpha = -*mu - 1;
+        return {std::clamp(alpha, 2 - 2 * dmax, 2), true};
     }
     // Phase noise by B1 (mu = -2 covers white and flicker PM): R(n) = MVAR / AVAR tells them
     // apart, and from white FM (R = 1/2), which B1 of a few averages can put here.

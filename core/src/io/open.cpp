@@ -7,6 +7,7 @@
 #include <cstring>
 #include <exception>
 
+#include "cached_open.hpp"
 #include "imuwb/bag1/reader.hpp"
 #include "imuwb/bag2/bag2.hpp"
 #include "imuwb/matlab/mat_file.hpp"
@@ -136,12 +137,9 @@ LoadResult status_result(Status st, std::string msg, session::Session s) {
     return r;
 }
 
-}  // namespace
-
-LoadResult open_session(const std::filesystem::path& path, const OpenOptions& opt) {
+LoadResult decode_file(const std::filesystem::path& path, FileFormat f, const OpenOptions& opt,
+                       const std::string& err) {
     try {
-        std::string err;
-        const FileFormat f = opt.force != FileFormat::Unknown ? opt.force : sniff_file(path, &err);
         switch (f) {
             case FileFormat::Unknown:
                 return load_error(err);
@@ -189,6 +187,20 @@ LoadResult open_session(const std::filesystem::path& path, const OpenOptions& op
         if (m.find(path.string()) == std::string::npos) m = path.string() + ": " + m;
         return load_error(m);
     }
+}
+
+}  // namespace
+
+LoadResult open_session(const std::filesystem::path& path, const OpenOptions& opt) {
+    std::string err;
+    FileFormat f = FileFormat::Unknown;
+    try {
+        f = opt.force != FileFormat::Unknown ? opt.force : sniff_file(path, &err);
+    } catch (const std::exception& e) {
+        return load_error(path.string() + ": " + e.what());
+    }
+    if (f == FileFormat::Unknown) return load_error(err);
+    return open_cached(path, f, opt, [&] { return decode_file(path, f, opt, err); });
 }
 
 }  // namespace imuwb::io

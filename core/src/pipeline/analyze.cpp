@@ -56,12 +56,15 @@ class SharedProgress {
     std::atomic<bool> cancelled_{false};
 };
 
-void analyse_channel(const session::Channel& ch, std::size_t first, std::size_t count, double tau0,
-                     const AnalyzeOptions& opt, const noise::SensorSpec* spec,
-                     const ProgressFn& progress, ChannelAnalysis& out) {
+void channel_names(const session::Channel& ch, ChannelAnalysis& out) {
     out.name = ch.name;
     out.quantity = ch.quantity;
     out.unit = ch.unit;
+}
+
+// A channel's statistics and histogram (one task; its Allan deviation is another).
+void channel_stats(const session::Channel& ch, std::size_t first, std::size_t count,
+                   const AnalyzeOptions& opt, ChannelAnalysis& out) {
     // The kernels read the column where it lies (float32 or double), in double (column.hpp).
     const Samples data = ch.values.samples().subspan(first, count);
     if (opt.histogram || (opt.statistics && opt.stats.sorted)) {  // sort once for both
@@ -81,10 +84,16 @@ void analyse_channel(const session::Channel& ch, std::size_t first, std::size_t 
     } else if (opt.statistics) {
         out.stats = analysis::compute_stats(data, opt.stats);
     }
-    if (!opt.allan) return;
+}
+
+// A channel's Allan deviation, noise parameters and datasheet comparison.
+void channel_allan(const session::Channel& ch, std::size_t first, std::size_t count, double tau0,
+                   const AnalyzeOptions& opt, const noise::SensorSpec* spec,
+                   const ProgressFn& progress, ChannelAnalysis& out) {
+    const Samples data = ch.values.samples().subspan(first, count);
     analysis::AllanOptions ao = opt.allan_options;
     ao.tau0 = tau0;
-    ao.threads = 1;  // parallelism is across channels
+    ao.threads = 1;  // parallelism is across tasks
     out.allan = analysis::compute_allan(data, ao, progress);
     if (out.allan.status != Status::Ok || !opt.noise) return;
     const auto q = sensor_quantity(ch.quantity);
@@ -199,7 +208,21 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
             r.notes.push_back("datasheet file skipped: " + e);
     }
 
-    // Stationary summary from the standard channels, over the same range.
+    // Per channel, spread over the workers.
+    r.channels.resize(chans.size());
+    for (std::size_t i = 0; i < chans.size(); ++i) {
+        if (chans[i]->values.size() < hi)
+            return fail("channel '" + chans[i]->name + "' is shorter than the time base");
+        channel_names(*chans[i], r.channels[i]);
+    }
+    // The tasks: the stationary summary, then each channel's Allan deviation and its statistics
+    // (two tasks, so that the last channel is not left to one core while the other idles).
+    enum class Kind { Summary, Allan, Stats };
+    struct Task {
+        Kind kind;
+        std::size_t channel;
+    };
+    std::vector<Task> tasks;
     auto span_of = [&](const char* name) -> Samples {
         const auto* c = s.find(name);
         if (!c || c->values.size() < hi) return {};
@@ -207,43 +230,51 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
     };
     const auto ax = span_of("accel_x"), ay = span_of("accel_y"), az = span_of("accel_z");
     const auto mx = span_of("mag_x"), my = span_of("mag_y"), mz = span_of("mag_z");
-    if (!ax.empty() || !mx.empty())
-        r.stationary = analysis::stationary_summary(ax, ay, az, mx, my, mz);
-    for (const char* name : {"accel_x", "accel_y", "accel_z", "mag_x", "mag_y", "mag_z"})
-        if (const auto* c = s.find(name)) c->values.drop_resident();
-    for (const auto& d : r.stationarity.disturbed)
-        if (d.end >= r.t_begin && d.begin <= r.t_end) {
-            r.notes.push_back("the analysed range is not stationary: " + r.stationarity.text +
-                              " (imuwb: --range auto; the workstation: Stationary part)");
-            break;
-        }
-
-    // Per channel, spread over the workers.
-    r.channels.resize(chans.size());
+    if (!ax.empty() || !mx.empty()) tasks.push_back({Kind::Summary, 0});
     for (std::size_t i = 0; i < chans.size(); ++i) {
-        if (chans[i]->values.size() < hi)
-            return fail("channel '" + chans[i]->name + "' is shorter than the time base");
+        if (opt.allan) tasks.push_back({Kind::Allan, i});
+        if (opt.statistics || opt.histogram) tasks.push_back({Kind::Stats, i});
     }
+    std::vector<std::atomic<int>> left(chans.size());  // a channel's tasks not yet done
+    for (const Task& task : tasks)
+        if (task.kind != Kind::Summary) ++left[task.channel];
     SharedProgress shared(chans.size(), progress);
     std::atomic<std::size_t> next{0};
     std::atomic<unsigned> finished{0};
     auto worker = [&] {
-        for (std::size_t i = next++; i < chans.size() && !shared.cancelled(); i = next++) {
-            const noise::SensorSpec* spec =
-                sheet ? sheet->sensor_for_channel(chans[i]->name) : nullptr;
-            analyse_channel(*chans[i], lo, hi - lo, r.tau0, opt, spec, shared.for_channel(i),
-                            r.channels[i]);
-            // A spilled column's pages go back to its file: memory holds the columns being
-            // analysed, not every one read so far (a day at 800 Hz is 3 GB of them).
-            chans[i]->values.drop_resident();
+        for (std::size_t k = next++; k < tasks.size() && !shared.cancelled(); k = next++) {
+            const Task& job = tasks[k];
+            if (job.kind == Kind::Summary) {
+                r.stationary = analysis::stationary_summary(ax, ay, az, mx, my, mz);
+                // A spilled column's pages back to its file, unless a channel's task reads it.
+                for (const char* name :
+                     {"accel_x", "accel_y", "accel_z", "mag_x", "mag_y", "mag_z"})
+                    if (const auto* c = s.find(name);
+                        c && std::find(chans.begin(), chans.end(), c) == chans.end())
+                        c->values.drop_resident();
+                continue;
+            }
+            const session::Channel& ch = *chans[job.channel];
+            if (job.kind == Kind::Allan) {
+                const noise::SensorSpec* spec =
+                    sheet ? sheet->sensor_for_channel(ch.name) : nullptr;
+                channel_allan(ch, lo, hi - lo, r.tau0, opt, spec, shared.for_channel(job.channel),
+                              r.channels[job.channel]);
+            } else {
+                channel_stats(ch, lo, hi - lo, opt, r.channels[job.channel]);
+            }
+            // A spilled column's pages go back to its file once its last task is done: memory
+            // holds the columns being analysed, not every one read so far (a day at 800 Hz is
+            // 3 GB of them).
+            if (--left[job.channel] == 0) ch.values.drop_resident();
         }
         ++finished;
     };
     const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
     const std::size_t wanted =
         opt.threads > 0 ? static_cast<std::size_t>(opt.threads) : std::min<std::size_t>(2, hw);
-    const unsigned n_threads =
-        static_cast<unsigned>(std::clamp<std::size_t>(wanted, 1, chans.size()));
+    const unsigned n_threads = static_cast<unsigned>(
+        std::clamp<std::size_t>(wanted, 1, std::max<std::size_t>(1, tasks.size())));
     {
         // Workers compute; this thread only relays progress (so the callback runs here).
         std::vector<std::jthread> pool;
@@ -254,6 +285,12 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
     }
+    for (const auto& d : r.stationarity.disturbed)
+        if (d.end >= r.t_begin && d.begin <= r.t_end) {
+            r.notes.push_back("the analysed range is not stationary: " + r.stationarity.text +
+                              " (imuwb: --range auto; the workstation: Stationary part)");
+            break;
+        }
     if (!shared.poll() || shared.cancelled()) {
         r.status = Status::Cancelled;
         r.message = "cancelled";

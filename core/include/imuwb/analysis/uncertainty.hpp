@@ -73,6 +73,9 @@ double simple_edf(int alpha, std::int64_t m, std::int64_t n_phase);
 // -1 give alpha = -3, -2, -1, 0); below white FM (phase noise), R(n) against 1/m (white PM), the
 // flicker-PM ratio and 1/2 (white FM) picks 2, 1 or 0. {0, false} for invalid input.
 NoiseId identify_noise_b1(double b1, std::int64_t M, double rn, std::int64_t m, int dmax);
+// True where identify_noise_b1 reads `rn` for this b1 and M (B1 says phase noise): elsewhere the
+// MVAR pass that R(n) costs can be left out, the identification being the same.
+bool b1_needs_rn(double b1, std::int64_t M, std::int64_t m, int dmax);
 // Expected B1 for M averages and exponent mu (Howe et al. 2000, Table 3).
 double b1_theory(std::int64_t M, int mu);
 

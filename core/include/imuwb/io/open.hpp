@@ -10,6 +10,7 @@
 //   format 3") and MCAP ("\x89MCAP0\r\n") bags (also a rosbag2 folder), MATLAB v5 ("MATLAB 5.0")
 //   and v7.3 (HDF5, "\x89HDF" at 0 or 512), raw VectorNav bytes (a "$VN" line near the start),
 //   CSV / numeric text (everything else that is text).
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -52,7 +53,19 @@ struct OpenOptions {
     session::CsvOptions csv;
     FileFormat force = FileFormat::Unknown;  // skip sniffing
     ProgressFn progress;
+    // The column cache (session/column_cache.hpp): a file of this many MiB or more is decoded
+    // once and its columns mapped from the cache on every later open. Off where false, or where
+    // the environment says IMUWB_COLUMN_CACHE=off; IMUWB_COLUMN_CACHE_MIN_MB overrides the size.
+    // CSV files and .mat files read with a given layout are not cached (their options are many).
+    bool column_cache = true;
+    std::uint64_t column_cache_min_bytes = std::uint64_t{128} << 20;
 };
+
+// Where the column cache of `source` lives: beside it (`<file>.imuwbcache`) where its folder is
+// writable, else in IMUWB_COLUMN_CACHE_DIR, $XDG_CACHE_HOME/imu-workbench/columns or
+// ~/.cache/imu-workbench/columns, named after the source's absolute path. IMUWB_COLUMN_CACHE_DIR,
+// when set, is used for every source.
+std::filesystem::path column_cache_path(const std::filesystem::path& source);
 
 // Loads any supported file. Never throws for bad input: status Error with a message naming the
 // file and what was wrong. LoadReport::loader/clock say which loader and clock were used.

@@ -61,6 +61,10 @@ struct LoadReport {
     std::uint64_t duplicates = 0;       // samples repeated
     std::uint64_t non_monotonic = 0;    // dt < 0 (times), steps back (counter)
     bool closed_cleanly = true;         // false: a recording that was not closed (crash, kill)
+    // What the column cache did (io::open_session): "read from <file>", "written to <file>",
+    // "not written: <why>"; empty where no cache applies. Not part of the session's data (a
+    // cached and a decoded load of one file differ only here).
+    std::string column_cache;
 };
 
 struct Session {

@@ -1,0 +1,168 @@
+// open_session's column cache (cached_open.hpp): where the cache lives, what its key holds, and
+// the fall back to decoding.
+#include "cached_open.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <system_error>
+
+#include "imuwb/session/column_cache.hpp"
+#include "imuwb_decoders_hash.hpp"  // generated: IMUWB_DECODERS_HASH (core/CMakeLists.txt)
+
+namespace imuwb::io {
+
+namespace fs = std::filesystem;
+using session::LoadResult;
+
+namespace {
+
+std::uint64_t fnv1a(std::string_view s) noexcept {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (const char c : s) {
+        h ^= static_cast<unsigned char>(c);
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+const char* env(const char* name) {
+    const char* v = std::getenv(name);
+    return v && *v ? v : nullptr;
+}
+
+bool disabled_by_env() {
+    const char* v = env("IMUWB_COLUMN_CACHE");
+    return v &&
+           (std::strcmp(v, "off") == 0 || std::strcmp(v, "0") == 0 || std::strcmp(v, "no") == 0);
+}
+
+std::uint64_t min_bytes(const OpenOptions& o) {
+    if (const char* v = env("IMUWB_COLUMN_CACHE_MIN_MB")) {
+        char* end = nullptr;
+        const unsigned long long mb = std::strtoull(v, &end, 10);
+        if (end && *end == '\0') return static_cast<std::uint64_t>(mb) << 20;
+    }
+    return o.column_cache_min_bytes;
+}
+
+// What a load of format `f` depends on besides the file's bytes; nullopt: not cached.
+std::optional<std::string> cache_options(FileFormat f, const OpenOptions& o) {
+    std::string s = std::string("decoders=") + IMUWB_DECODERS_HASH + ";format=" + to_string(f);
+    char rate[64];
+    std::snprintf(rate, sizeof rate, ";rate=%a", o.rate_hz);
+    switch (f) {
+        case FileFormat::ImuwbSession:
+            return s;
+        case FileFormat::VectorNavRaw:
+            return s + rate;
+        case FileFormat::Ros1Bag:
+        case FileFormat::Ros2Sqlite:
+        case FileFormat::Mcap:
+            return s + ";topic=" + o.topic;
+        case FileFormat::Matlab:
+            if (o.mat_layout) return std::nullopt;
+            return s + ";variable=" + o.variable + rate;
+        case FileFormat::Csv:
+        case FileFormat::Unknown:
+            break;
+    }
+    return std::nullopt;
+}
+
+fs::path absolute_of(const fs::path& p) {
+    std::error_code ec;
+    fs::path a = fs::weakly_canonical(p, ec);
+    if (ec) a = fs::absolute(p, ec);
+    return ec ? p : a;
+}
+
+fs::path named_in(const fs::path& dir, const fs::path& source) {
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx",
+                  static_cast<unsigned long long>(fnv1a(absolute_of(source).string())));
+    return dir / (std::string(hex) + "-" + source.filename().string() + ".imuwbcache");
+}
+
+// Warnings name the file as it was spelled when the cache was written; name it as now.
+void respell(session::Session& s, const std::string& was, const std::string& now) {
+    if (was == now) return;
+    for (auto& w : s.report.warnings)
+        if (w.size() > was.size() && w.compare(0, was.size(), was) == 0 && w[was.size()] == ':')
+            w = now + w.substr(was.size());
+    s.source_path = now;
+}
+
+}  // namespace
+
+fs::path column_cache_path(const fs::path& source) {
+    if (const char* forced = env("IMUWB_COLUMN_CACHE_DIR")) return named_in(forced, source);
+    const fs::path dir = source.has_parent_path() ? source.parent_path() : fs::path(".");
+    if (::access(dir.c_str(), W_OK) == 0)
+        return source.parent_path() / (source.filename().string() + ".imuwbcache");
+    fs::path base;
+    if (const char* xdg = env("XDG_CACHE_HOME"))
+        base = xdg;
+    else if (const char* home = env("HOME"))
+        base = fs::path(home) / ".cache";
+    else
+        base = fs::temp_directory_path();
+    return named_in(base / "imu-workbench" / "columns", source);
+}
+
+LoadResult open_cached(const fs::path& path, FileFormat format, const OpenOptions& opt,
+                       const std::function<LoadResult()>& decode) {
+    if (!opt.column_cache || disabled_by_env()) return decode();
+    const std::optional<std::string> options = cache_options(format, opt);
+    struct stat st {};
+    if (!options || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) ||
+        static_cast<std::uint64_t>(st.st_size) < min_bytes(opt))
+        return decode();
+    const std::optional<session::CacheKey> key = session::cache_key_of(path, *options);
+    if (!key) return decode();
+    const fs::path cache = column_cache_path(path);
+    std::string stale;
+    std::error_code ec;
+    if (fs::exists(cache, ec)) {
+        session::CacheRead c = session::read_column_cache(cache, &*key);
+        if (c.ok) {
+            LoadResult r;
+            r.session = std::move(c.session);
+            respell(r.session, r.session.source_path, path.string());
+            r.session.report.column_cache = "read from " + cache.string();
+            report_progress(opt.progress, 1.0);
+            return r;
+        }
+        stale = c.why;
+    }
+    LoadResult r = decode();
+    if (!r.ok()) return r;
+    auto& note = r.session.report.column_cache;
+    const std::string rebuilt = stale.empty() ? std::string() : " (the old one: " + stale + ")";
+    // A file that changed while it was decoded (a recording still going) is not cached.
+    const std::optional<session::CacheKey> after = session::cache_key_of(path, *options);
+    if (!after || !(*after == *key)) {
+        note = "not written: " + path.string() + " changed while it was read";
+        return r;
+    }
+    fs::create_directories(cache.parent_path(), ec);
+    if (const std::string err = session::write_column_cache(cache, r.session, *key); !err.empty()) {
+        note = "not written: " + err;
+        return r;
+    }
+    note = "written to " + cache.string() + rebuilt;
+    // The columns from the cache's mappings instead of memory: the analysis then holds only the
+    // pages it is reading (Column::drop_resident), as for a session that was read from the cache.
+    session::CacheRead c = session::read_column_cache(cache, &*key, false);
+    if (c.ok && c.session.channels.size() == r.session.channels.size())
+        for (std::size_t i = 0; i < c.session.channels.size(); ++i)
+            r.session.channels[i].values = std::move(c.session.channels[i].values);
+    return r;
+}
+
+}  // namespace imuwb::io
