@@ -143,11 +143,16 @@ TEST(AllanCancel, ThrowingProgressCallbackGivesErrorNotCrash) {
     const std::vector<double> y = white(1 << 20, 1.0, 9);
     AllanOptions o = plain();
     o.threads = 2;
+    // Every call throws: the calling thread reports at least once while it computes, but how
+    // often depends on how the two threads share the work (throwing on the second call only
+    // failed when the helper thread had done it all and the second call was the final one,
+    // after the answer was complete, where a callback's failure changes nothing).
     int calls = 0;
     const AllanResult r = compute_allan(y, o, [&calls](double) -> bool {
-        if (++calls == 2) throw std::runtime_error("callback failed");
-        return true;
+        ++calls;
+        throw std::runtime_error("callback failed");
     });
+    EXPECT_GE(calls, 1);
     EXPECT_EQ(r.status, Status::Error);
     EXPECT_NE(r.message.find("exception"), std::string::npos) << r.message;
     EXPECT_TRUE(r.points.empty());

@@ -417,3 +417,46 @@ TEST(SessionAnalysis, OpenWithOptionsSetsWhatTheWarningsName) {
     EXPECT_FALSE(d.request(&why));  // a unit without a quantity
     EXPECT_TRUE(why.startsWith(QStringLiteral("in unit:"))) << why.toStdString();
 }
+
+// The column cache from the workstation: a file decoded for the first time is shown and
+// analysed while its cache is written beside it; the next open reads the cache and shows the
+// same numbers. (The threshold is lowered so that a small real recording counts as large.)
+TEST(SessionAnalysis, ColumnCacheIsWrittenBesideTheAnalysisAndReadOnTheNextOpen) {
+    imuwb::test::ui_app();
+    IMUWB_REQUIRE_SHARED(shared, "ros1-bag-raw-string/imu.bag");
+    const auto dir = imuwb::test::scratch_dir("ui_column_cache");
+    const auto file = dir / "imu.bag";
+    std::filesystem::copy_file(shared, file);
+    struct Threshold {  // unset again whatever happens: other tests open the shared files
+        Threshold() { ::setenv("IMUWB_COLUMN_CACHE_MIN_MB", "0", 1); }
+        ~Threshold() { ::unsetenv("IMUWB_COLUMN_CACHE_MIN_MB"); }
+    } threshold;
+    MainWindow w(nullptr, analysis_only());
+    w.show();
+    ASSERT_TRUE(open_and_analyse(w, file.string()));
+    ASSERT_TRUE(imuwb::test::wait_for([&] { return !w.document()->writingCache(); }, 30000));
+    const std::string cache = file.string() + ".imuwbcache";
+    EXPECT_EQ(w.document()->columnCacheNote().toStdString(), "written to " + cache);
+    ASSERT_TRUE(std::filesystem::exists(cache));
+    auto info = [&] {
+        return w.findChild<QWidget*>(QStringLiteral("sessionInfo"))
+            ->property("plainText")
+            .toString()
+            .toStdString();
+    };
+    EXPECT_NE(info().find("column cache: written to " + cache), std::string::npos) << info();
+    const auto first = w.document()->report();
+    ASSERT_TRUE(open_and_analyse(w, file.string()));
+    EXPECT_EQ(w.document()->columnCacheNote().toStdString(), "read from " + cache);
+    EXPECT_NE(info().find("column cache: read from " + cache), std::string::npos) << info();
+    EXPECT_FALSE(w.document()->writingCache());
+    const auto second = w.document()->report();
+    ASSERT_EQ(first->channels.size(), second->channels.size());
+    for (std::size_t i = 0; i < first->channels.size(); ++i) {
+        EXPECT_EQ(first->channels[i].stats.mean, second->channels[i].stats.mean);
+        ASSERT_EQ(first->channels[i].allan.points.size(), second->channels[i].allan.points.size());
+        for (std::size_t k = 0; k < first->channels[i].allan.points.size(); ++k)
+            EXPECT_EQ(first->channels[i].allan.points[k].dev,
+                      second->channels[i].allan.points[k].dev);
+    }
+}

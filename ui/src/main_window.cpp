@@ -69,6 +69,7 @@ MainWindow::MainWindow(QWidget* parent, WindowOptions options)
     connect(doc_, &SessionDocument::loadStarted, this,
             [this](const QString& p) { status_->setText(tr("Loading %1 ...").arg(p)); });
     connect(doc_, &SessionDocument::loaded, this, &MainWindow::onLoaded);
+    connect(doc_, &SessionDocument::columnCacheWritten, this, &MainWindow::showSessionInfo);
     connect(doc_, &SessionDocument::loadFailed, this, [this](const QString& m) {
         status_->setText(m);
         info_->setPlainText(m);
@@ -222,8 +223,8 @@ void MainWindow::showSessionInfo() {
     for (const auto& c : s->channels)
         chans << QString::fromStdString(c.name);
     lines << tr("channels: %1").arg(chans.join(QStringLiteral(", ")));
-    if (!r.column_cache.empty())
-        lines << tr("column cache: %1").arg(QString::fromStdString(r.column_cache));
+    if (!doc_->columnCacheNote().isEmpty())
+        lines << tr("column cache: %1").arg(doc_->columnCacheNote());
     bool names_an_option = false;
     for (const auto& w : session::collapse_warnings(r.warnings)) {
         lines << tr("warning: %1").arg(QString::fromStdString(w));

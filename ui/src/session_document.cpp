@@ -10,6 +10,11 @@ SessionDocument::SessionDocument(QObject* parent) : QObject(parent) {
     connect(&load_watcher_, &QFutureWatcherBase::finished, this, &SessionDocument::onLoadFinished);
     connect(&analysis_watcher_, &QFutureWatcherBase::finished, this,
             &SessionDocument::onAnalysisFinished);
+    connect(&cache_watcher_, &QFutureWatcherBase::finished, this, [this] {
+        if (cache_watcher_.future().resultCount() == 0) return;
+        cache_note_ = cache_watcher_.future().takeResult();
+        emit columnCacheWritten(cache_note_);
+    });
     poll_.setInterval(100);
     connect(&poll_, &QTimer::timeout, this, [this] { emit progressChanged(progress_.load()); });
 }
@@ -38,15 +43,20 @@ void SessionDocument::open(const QString& path, io::OpenOptions options,
     load_active_ = true;
     analysis_active_ = false;
     load_watcher_.setFuture(QtConcurrent::run([p, options, quantity, unit] {
-        auto r = io::open_session(p, options);
-        if (r.ok() && quantity) {
+        Loaded out;
+        // The cache is written after the session is shown, beside its analysis, unless the
+        // session is changed here first (the cache holds the session as decoded).
+        io::OpenOptions o = options;
+        if (!quantity) o.deferred_cache_write = &out.cache;
+        out.result = io::open_session(p, o);
+        if (out.result.ok() && quantity) {
             try {
-                pipeline::assign_quantity(r.session, {}, *quantity, unit);
+                pipeline::assign_quantity(out.result.session, {}, *quantity, unit);
             } catch (const std::invalid_argument& e) {
-                return session::load_error(p + ": " + e.what());
+                out.result = session::load_error(p + ": " + e.what());
             }
         }
-        return r;
+        return out;
     }));
     poll_.start();
     emit loadStarted(path);
@@ -86,7 +96,23 @@ void SessionDocument::cancel() {
     cancel_->store(true);
 }
 
+void SessionDocument::startCacheWrite(io::CacheWrite job) {
+    stopCacheWrite();
+    cache_cancel_ = std::make_shared<std::atomic<bool>>(false);
+    auto s = session_;
+    auto flag = cache_cancel_;
+    cache_watcher_.setFuture(QtConcurrent::run([s, job = std::move(job), flag] {
+        return QString::fromStdString(job.run(*s, flag.get()));
+    }));
+}
+
+void SessionDocument::stopCacheWrite() {
+    cache_cancel_->store(true);  // the writer stops at its next column, leaving nothing behind
+    if (cache_watcher_.isRunning()) cache_watcher_.waitForFinished();
+}
+
 void SessionDocument::cancelAndWait() {
+    stopCacheWrite();
     pending_.reset();
     cancel_->store(true);
     // (A watcher whose result was taken holds an invalid future: only wait for running work.)
@@ -98,7 +124,8 @@ void SessionDocument::onLoadFinished() {
     poll_.stop();
     load_active_ = false;
     if (load_watcher_.future().resultCount() == 0) return;
-    session::LoadResult r = load_watcher_.future().takeResult();
+    Loaded loaded_result = load_watcher_.future().takeResult();
+    session::LoadResult& r = loaded_result.result;
     const bool cancelled = cancel_->load();
     emit busyChanged(busy());
     if (!r.ok()) {
@@ -109,8 +136,10 @@ void SessionDocument::onLoadFinished() {
     session_ = std::make_shared<const session::Session>(std::move(r.session));
     report_.reset();
     path_ = loading_path_;
+    cache_note_ = QString::fromStdString(session_->report.column_cache);
     emit loaded();
     startAnalysis();
+    if (loaded_result.cache) startCacheWrite(std::move(*loaded_result.cache));
 }
 
 void SessionDocument::onAnalysisFinished() {

@@ -2,8 +2,10 @@
 // The loaded session and its analysis, both computed off the GUI thread (QtConcurrent +
 // QFutureWatcher). Progress is polled from an atomic by a timer; cancellation goes through the
 // core's ProgressFn (returning false). A new analysis request cancels the running one and runs
-// after it (the latest request wins). Nothing here blocks the GUI thread except cancelAndWait(),
-// used when the window closes.
+// after it (the latest request wins). A file decoded for the first time has its column cache
+// (io::CacheWrite) written after it is shown, beside its analysis; a new file or the window's
+// close stops that write, leaving nothing behind. Nothing here blocks the GUI thread except
+// cancelAndWait(), used when the window closes.
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -47,6 +49,10 @@ class SessionDocument : public QObject {
     std::shared_ptr<const pipeline::AnalysisReport> report() const { return report_; }
     const pipeline::AnalyzeOptions& lastOptions() const { return last_options_; }
     QString path() const { return path_; }
+    // What the column cache did for this session (LoadReport::column_cache), kept up to date
+    // while the cache is written in the background after the load.
+    QString columnCacheNote() const { return cache_note_; }
+    bool writingCache() const { return cache_watcher_.isRunning(); }
 
   signals:
     void loadStarted(const QString& path);
@@ -57,6 +63,7 @@ class SessionDocument : public QObject {
     void analysisFailed(const QString& message);
     void progressChanged(double fraction);  // while loading or analysing
     void busyChanged(bool busy);
+    void columnCacheWritten(const QString& note);  // the background cache write is done
 
   private:
     void onLoadFinished();
@@ -64,7 +71,17 @@ class SessionDocument : public QObject {
     void startAnalysis();
     ProgressFn progressFn();
 
-    QFutureWatcher<session::LoadResult> load_watcher_;
+    struct Loaded {
+        session::LoadResult result;
+        std::optional<io::CacheWrite> cache;  // to be written beside the analysis
+    };
+    void startCacheWrite(io::CacheWrite job);
+    void stopCacheWrite();
+
+    QFutureWatcher<Loaded> load_watcher_;
+    QFutureWatcher<QString> cache_watcher_;
+    std::shared_ptr<std::atomic<bool>> cache_cancel_ = std::make_shared<std::atomic<bool>>(false);
+    QString cache_note_;
     QFutureWatcher<pipeline::AnalysisReport> analysis_watcher_;
     QTimer poll_;
     std::shared_ptr<std::atomic<bool>> cancel_ = std::make_shared<std::atomic<bool>>(false);

@@ -100,6 +100,15 @@ void respell(session::Session& s, const std::string& was, const std::string& now
 
 }  // namespace
 
+std::string CacheWrite::run(const session::Session& s, const std::atomic<bool>* cancel) const {
+    std::error_code ec;
+    fs::create_directories(cache.parent_path(), ec);
+    if (const std::string err = session::write_column_cache(cache, s, key, cancel); !err.empty())
+        return "not written: " + err;
+    return "written to " + cache.string() +
+           (stale.empty() ? std::string() : " (the old one: " + stale + ")");
+}
+
 fs::path column_cache_path(const fs::path& source) {
     if (const char* forced = env("IMUWB_COLUMN_CACHE_DIR")) return named_in(forced, source);
     const fs::path dir = source.has_parent_path() ? source.parent_path() : fs::path(".");
@@ -143,19 +152,20 @@ LoadResult open_cached(const fs::path& path, FileFormat format, const OpenOption
     LoadResult r = decode();
     if (!r.ok()) return r;
     auto& note = r.session.report.column_cache;
-    const std::string rebuilt = stale.empty() ? std::string() : " (the old one: " + stale + ")";
     // A file that changed while it was decoded (a recording still going) is not cached.
     const std::optional<session::CacheKey> after = session::cache_key_of(path, *options);
     if (!after || !(*after == *key)) {
         note = "not written: " + path.string() + " changed while it was read";
         return r;
     }
-    fs::create_directories(cache.parent_path(), ec);
-    if (const std::string err = session::write_column_cache(cache, r.session, *key); !err.empty()) {
-        note = "not written: " + err;
+    CacheWrite job{cache, *key, stale};
+    if (opt.deferred_cache_write) {
+        note = "to be written to " + cache.string();
+        *opt.deferred_cache_write = std::move(job);
         return r;
     }
-    note = "written to " + cache.string() + rebuilt;
+    note = job.run(r.session);
+    if (note.rfind("written to ", 0) != 0) return r;
     // The columns from the cache's mappings instead of memory: the analysis then holds only the
     // pages it is reading (Column::drop_resident), as for a session that was read from the cache.
     session::CacheRead c = session::read_column_cache(cache, &*key, false);

@@ -215,14 +215,8 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
             return fail("channel '" + chans[i]->name + "' is shorter than the time base");
         channel_names(*chans[i], r.channels[i]);
     }
-    // The tasks: the stationary summary, then each channel's Allan deviation and its statistics
-    // (two tasks, so that the last channel is not left to one core while the other idles).
-    enum class Kind { Summary, Allan, Stats };
-    struct Task {
-        Kind kind;
-        std::size_t channel;
-    };
-    std::vector<Task> tasks;
+    // Stationary summary from the standard channels, over the same range. Alone: it reads six
+    // columns at once (1.7 GB of a day at 800 Hz), then gives a spilled session's pages back.
     auto span_of = [&](const char* name) -> Samples {
         const auto* c = s.find(name);
         if (!c || c->values.size() < hi) return {};
@@ -230,30 +224,31 @@ AnalysisReport analyze(const session::Session& s, const AnalyzeOptions& opt,
     };
     const auto ax = span_of("accel_x"), ay = span_of("accel_y"), az = span_of("accel_z");
     const auto mx = span_of("mag_x"), my = span_of("mag_y"), mz = span_of("mag_z");
-    if (!ax.empty() || !mx.empty()) tasks.push_back({Kind::Summary, 0});
+    if (!ax.empty() || !mx.empty())
+        r.stationary = analysis::stationary_summary(ax, ay, az, mx, my, mz);
+    for (const char* name : {"accel_x", "accel_y", "accel_z", "mag_x", "mag_y", "mag_z"})
+        if (const auto* c = s.find(name)) c->values.drop_resident();
+    // The tasks: each channel's Allan deviation and its statistics (two tasks, so that the last
+    // channel is not left to one core while the other idles).
+    enum class Kind { Allan, Stats };
+    struct Task {
+        Kind kind;
+        std::size_t channel;
+    };
+    std::vector<Task> tasks;
     for (std::size_t i = 0; i < chans.size(); ++i) {
         if (opt.allan) tasks.push_back({Kind::Allan, i});
         if (opt.statistics || opt.histogram) tasks.push_back({Kind::Stats, i});
     }
     std::vector<std::atomic<int>> left(chans.size());  // a channel's tasks not yet done
     for (const Task& task : tasks)
-        if (task.kind != Kind::Summary) ++left[task.channel];
+        ++left[task.channel];
     SharedProgress shared(chans.size(), progress);
     std::atomic<std::size_t> next{0};
     std::atomic<unsigned> finished{0};
     auto worker = [&] {
         for (std::size_t k = next++; k < tasks.size() && !shared.cancelled(); k = next++) {
             const Task& job = tasks[k];
-            if (job.kind == Kind::Summary) {
-                r.stationary = analysis::stationary_summary(ax, ay, az, mx, my, mz);
-                // A spilled column's pages back to its file, unless a channel's task reads it.
-                for (const char* name :
-                     {"accel_x", "accel_y", "accel_z", "mag_x", "mag_y", "mag_z"})
-                    if (const auto* c = s.find(name);
-                        c && std::find(chans.begin(), chans.end(), c) == chans.end())
-                        c->values.drop_resident();
-                continue;
-            }
             const session::Channel& ch = *chans[job.channel];
             if (job.kind == Kind::Allan) {
                 const noise::SensorSpec* spec =

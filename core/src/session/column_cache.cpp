@@ -389,7 +389,7 @@ CacheRead read_column_cache(const std::filesystem::path& cache, const CacheKey* 
 }
 
 std::string write_column_cache(const std::filesystem::path& cache, const Session& s,
-                               const CacheKey& key) {
+                               const CacheKey& key, const std::atomic<bool>* cancel) {
     for (const auto& c : s.channels)
         if (c.values.size() != s.time_s.size())
             return cache.string() + ": channel '" + c.name + "' has " +
@@ -441,7 +441,12 @@ std::string write_column_cache(const std::filesystem::path& cache, const Session
     if (!write_at(f.fd, s.time_s.data(), s.time_s.size() * sizeof(double), at))
         return fail("write");
     at = align_up(at + s.time_s.size() * sizeof(double));
+    auto cancelled = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
     for (const auto& c : s.channels) {
+        if (cancelled()) {
+            ::unlink(tmp.c_str());
+            return tmp.string() + ": cancelled";
+        }
         const void* p = c.values.is_f32() ? static_cast<const void*>(c.values.f32().data())
                                           : static_cast<const void*>(c.values.f64().data());
         if (!write_at(f.fd, p, c.values.bytes(), at)) return fail("write");

@@ -10,6 +10,7 @@
 //   format 3") and MCAP ("\x89MCAP0\r\n") bags (also a rosbag2 folder), MATLAB v5 ("MATLAB 5.0")
 //   and v7.3 (HDF5, "\x89HDF" at 0 or 512), raw VectorNav bytes (a "$VN" line near the start),
 //   CSV / numeric text (everything else that is text).
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -19,6 +20,7 @@
 
 #include "imuwb/common/progress.hpp"
 #include "imuwb/matlab/mat_file.hpp"
+#include "imuwb/session/column_cache.hpp"
 #include "imuwb/session/csv.hpp"
 #include "imuwb/session/load.hpp"
 
@@ -42,6 +44,8 @@ FileFormat sniff_bytes(std::string_view head) noexcept;
 // Sniffs a file (or a rosbag2 folder). Unknown with `error` set when it cannot be read.
 FileFormat sniff_file(const std::filesystem::path& path, std::string* error = nullptr);
 
+struct CacheWrite;  // below
+
 struct OpenOptions {
     double rate_hz = 0.0;  // files without timestamps (raw logs, CSV without a time column, .mat)
     std::string topic;     // bags: the topic to load (empty: the only IMU topic)
@@ -59,6 +63,20 @@ struct OpenOptions {
     // CSV files and .mat files read with a given layout are not cached (their options are many).
     bool column_cache = true;
     std::uint64_t column_cache_min_bytes = std::uint64_t{128} << 20;
+    // Where set, a cache to be written is left here instead of written before open_session
+    // returns (the workstation shows the session first and writes the cache beside its analysis).
+    std::optional<CacheWrite>* deferred_cache_write = nullptr;
+};
+
+// A column cache write left for later (OpenOptions::deferred_cache_write).
+struct CacheWrite {
+    std::filesystem::path cache;
+    session::CacheKey key;
+    std::string stale;  // why the cache there was not used ("" when there was none)
+    // Writes `s`, the session as open_session returned it (before any change), from any thread;
+    // stops early, leaving nothing behind, once `cancel` is set. Returns the note for
+    // LoadReport::column_cache ("written to <file>", "not written: <why>").
+    std::string run(const session::Session& s, const std::atomic<bool>* cancel = nullptr) const;
 };
 
 // Where the column cache of `source` lives: beside it (`<file>.imuwbcache`) where its folder is

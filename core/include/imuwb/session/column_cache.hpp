@@ -18,6 +18,7 @@
 // a temporary name and renamed into place, so it is whole or absent.
 //
 // The cache is derived data and never the only copy of anything: it may be deleted at any time.
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -59,8 +60,9 @@ CacheRead read_column_cache(const std::filesystem::path& cache, const CacheKey* 
                             bool read_time = true);
 
 // Writes `s` as the cache of `key` at `cache` (a temporary file in the same folder, renamed over
-// it). Returns "" on success, else the reason naming the file; nothing is left behind on failure.
+// it). Returns "" on success, else the reason naming the file; nothing is left behind on failure
+// or when `cancel` is set while it writes ("cancelled").
 std::string write_column_cache(const std::filesystem::path& cache, const Session& s,
-                               const CacheKey& key);
+                               const CacheKey& key, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace imuwb::session
