@@ -31,5 +31,8 @@ endforeach()
 add_test(NAME bench_day_script
          COMMAND ${CMAKE_SOURCE_DIR}/tests/bench/day.sh ${CMAKE_BINARY_DIR} --seconds 20 --gui
                  --dir ${CMAKE_BINARY_DIR}/test-scratch/bench_day)
+# Its 20 s file counts as large (IMUWB_COLUMN_CACHE_MIN_MB=0): the second runs read the cache.
 set_tests_properties(bench_day_script PROPERTIES LABELS bench TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "imu-workbench: analysed after")
+  ENVIRONMENT "IMUWB_COLUMN_CACHE_MIN_MB=0"
+  PASS_REGULAR_EXPRESSION "imu-workbench \\(from the cache\\): analysed after"
+  FAIL_REGULAR_EXPRESSION "the cache was not read")

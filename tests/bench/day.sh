@@ -53,12 +53,27 @@ if [ ! -f "$file" ]; then
 fi
 echo "file: $file, $(stat -L -c %s "$file") bytes"
 measure "floor: cat" cat "$file"
-measure "imuwb info" "$imuwb" info "$file"
-measure "imuwb analyze" "$imuwb" analyze "$file"
+# The column cache beside the file (docs/session-format.md): each command once decoding the
+# file (no cache: removed first, then written), once reading what the first wrote.
+cache="$file.imuwbcache"
+rm -f "$cache"
+measure "imuwb info (decoded, cache written)" "$imuwb" info "$file"
+measure "imuwb info (from the cache)" "$imuwb" info "$file"
+if [ "$(stat -L -c %s "$file")" -ge $(( ${IMUWB_COLUMN_CACHE_MIN_MB:-128} << 20 )) ]; then
+  note=$("$imuwb" info "$file" | grep "^column cache: " || true)
+  [ "$note" = "column cache: read from $cache" ] || { echo "the cache was not read: '$note'" >&2; exit 1; }
+fi
+rm -f "$cache"
+measure "imuwb analyze (decoded, cache written)" "$imuwb" analyze "$file"
+measure "imuwb analyze (from the cache)" "$imuwb" analyze "$file"
+IMUWB_COLUMN_CACHE=off measure "imuwb analyze (no cache)" "$imuwb" analyze "$file"
 if [ "$gui" = 1 ]; then
   # The workstation's own clock (--timings): the file shown, then analysed; it quits.
-  out=$(QT_QPA_PLATFORM=offscreen "$build/app/imu-workbench" --no-sim --timings "$file" 2>&1) || {
-    echo "$out" >&2; exit 1; }
-  echo "$out" | grep -E "^(shown|analysed) after" | sed 's/^/imu-workbench: /'
-  echo "$out" | grep -q "^analysed after" || { echo "$out" >&2; exit 1; }
+  rm -f "$cache"
+  for run in "decoded, cache written beside the analysis" "from the cache"; do
+    out=$(QT_QPA_PLATFORM=offscreen "$build/app/imu-workbench" --no-sim --timings "$file" 2>&1) ||
+      { echo "$out" >&2; exit 1; }
+    echo "$out" | grep -E "^(shown|analysed) after" | sed "s/^/imu-workbench ($run): /"
+    echo "$out" | grep -q "^analysed after" || { echo "$out" >&2; exit 1; }
+  done
 fi

@@ -1,25 +1,16 @@
 // Fuzz target: the column cache's reader (session/column_cache.hpp) on arbitrary bytes. A cache
 // that reads must hold columns as long as its time column, every sample readable.
-#include <sys/mman.h>
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
+#include "fuzz_memfd.hpp"
 #include "imuwb/session/column_cache.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    const int fd = ::memfd_create("fuzz_column_cache", 0);
-    if (fd < 0) return 0;
-    std::size_t done = 0;
-    while (done < size) {
-        const ssize_t n = ::write(fd, data + done, size - done);
-        if (n <= 0) break;
-        done += static_cast<std::size_t>(n);
-    }
-    const std::string path = "/proc/self/fd/" + std::to_string(fd);
-    const imuwb::session::CacheRead r = imuwb::session::read_column_cache(path);
+    const imuwb::fuzz::MemFile f(data, size, "fuzz_column_cache");
+    if (!f.ok()) return 0;
+    const imuwb::session::CacheRead r = imuwb::session::read_column_cache(f.path());
     if (r.ok) {
         double sum = 0;
         for (const auto& c : r.session.channels) {
@@ -30,6 +21,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         volatile double sink = sum;
         (void)sink;
     }
-    ::close(fd);
     return 0;
 }

@@ -2,9 +2,6 @@
 // Differential too: the streaming file loader (blocks, the fast path for rows of plain numbers)
 // must give what the line-by-line reader of the same text gives, to the bit and to the warning;
 // any difference aborts (a finding).
-#include <sys/mman.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "fuzz_memfd.hpp"
 #include "imuwb/session/csv.hpp"
 #include "imuwb/session/raw.hpp"
 
@@ -58,16 +56,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         imuwb::session::write_csv(r.session, os);
     }
     // The same bytes as a file (an anonymous one in memory).
-    const int fd = ::memfd_create("fuzz_csv", MFD_CLOEXEC);
-    if (fd >= 0) {
-        if (::write(fd, data, size) == static_cast<ssize_t>(size)) {
-            const std::string path = "/proc/self/fd/" + std::to_string(fd);
-            imuwb::session::CsvOptions one;
-            one.threads = 1;
-            compare(imuwb::session::load_csv_text(text, path, one),
-                    imuwb::session::load_csv(path, one));
-        }
-        ::close(fd);
+    if (const imuwb::fuzz::MemFile f(data, size, "fuzz_csv"); f.ok()) {
+        imuwb::session::CsvOptions one;
+        one.threads = 1;
+        compare(imuwb::session::load_csv_text(text, f.path(), one),
+                imuwb::session::load_csv(f.path(), one));
     }
     imuwb::session::CsvOptions o;
     o.delimiter = ' ';

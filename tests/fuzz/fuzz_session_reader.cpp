@@ -1,11 +1,9 @@
 // Fuzz target: the session-format reader (header, records, trailer) on arbitrary bytes.
-#include <sys/mman.h>
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
+#include "fuzz_memfd.hpp"
 #include "imuwb/session/format.hpp"
 #include "imuwb/session/reader.hpp"
 
@@ -23,17 +21,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         pos = nl + 1;
     }
     // The whole input as a file (in memory, no disk).
-    const int fd = ::memfd_create("fuzz_session", 0);
-    if (fd < 0) return 0;
-    std::size_t done = 0;
-    while (done < size) {
-        const ssize_t n = ::write(fd, data + done, size - done);
-        if (n <= 0) break;
-        done += static_cast<std::size_t>(n);
+    if (const imuwb::fuzz::MemFile f(data, size, "fuzz_session"); f.ok()) {
+        auto r = imuwb::session::load_session(f.path());
+        if (r.ok() && r.session.size() > 0) (void)r.session.duration_s();
     }
-    const std::string path = "/proc/self/fd/" + std::to_string(fd);
-    auto r = imuwb::session::load_session(path);
-    if (r.ok() && r.session.size() > 0) (void)r.session.duration_s();
-    ::close(fd);
     return 0;
 }

@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "column_compare.hpp"
 #include "imuwb/io/open.hpp"
 #include "imuwb/session/column_cache.hpp"
 #include "test_data.hpp"
@@ -28,17 +29,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-::testing::AssertionResult same_column(const Column& a, const Column& b) {
-    if (a.size() != b.size())
-        return ::testing::AssertionFailure() << a.size() << " samples against " << b.size();
-    if (a.storage() != b.storage()) return ::testing::AssertionFailure() << "storage differs";
-    for (std::size_t i = 0; i < a.size(); ++i)
-        if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i]) &&
-            !(std::isnan(a[i]) && std::isnan(b[i])))
-            return ::testing::AssertionFailure()
-                   << "sample " << i << ": " << a[i] << " against " << b[i];
-    return ::testing::AssertionSuccess();
-}
+using imuwb::test::same_samples;
 
 // Everything a loader fills in, but the cache's own note.
 void expect_same_session(const Session& a, const Session& b) {
@@ -54,7 +45,7 @@ void expect_same_session(const Session& a, const Session& b) {
         EXPECT_EQ(a.channels[c].name, b.channels[c].name);
         EXPECT_EQ(a.channels[c].quantity, b.channels[c].quantity);
         EXPECT_EQ(a.channels[c].unit, b.channels[c].unit);
-        EXPECT_TRUE(same_column(a.channels[c].values, b.channels[c].values)) << a.channels[c].name;
+        EXPECT_TRUE(same_samples(a.channels[c].values, b.channels[c].values)) << a.channels[c].name;
     }
     EXPECT_EQ(a.device.model, b.device.model);
     EXPECT_EQ(a.device.hardware_revision, b.device.hardware_revision);
@@ -155,7 +146,7 @@ TEST(ColumnCache, RoundTripsEveryFieldOfASession) {
     const CacheRead nt = read_column_cache(dir / "c.imuwbcache", &key, false);
     ASSERT_TRUE(nt.ok) << nt.why;
     EXPECT_TRUE(nt.session.time_s.empty());
-    EXPECT_TRUE(same_column(nt.session.channels[1].values, s.channels[1].values));
+    EXPECT_TRUE(same_samples(nt.session.channels[1].values, s.channels[1].values));
     // Nothing but the cache is left in the folder (the temporary file was renamed).
     std::size_t files = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir))

@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "column_compare.hpp"
 #include "imuwb/session/builder.hpp"
 #include "imuwb/session/column.hpp"
 #include "test_data.hpp"
@@ -27,18 +28,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Equal sample for sample, a NaN equal to a NaN (operator== treats NaN as unequal).
-::testing::AssertionResult same_samples(const Column& a, const Column& b) {
-    if (a.size() != b.size())
-        return ::testing::AssertionFailure() << a.size() << " samples against " << b.size();
-    if (a.storage() != b.storage()) return ::testing::AssertionFailure() << "storage differs";
-    for (std::size_t i = 0; i < a.size(); ++i)
-        if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i]) &&
-            !(std::isnan(a[i]) && std::isnan(b[i])))
-            return ::testing::AssertionFailure()
-                   << "sample " << i << ": " << a[i] << " against " << b[i];
-    return ::testing::AssertionSuccess();
-}
+using imuwb::test::same_samples;
 
 // A part of a file as the session reader decodes it: rows [first, first + n) with gyro in
 // every row, accel only in rows past `accel_from`, temperature only before `temp_to`.

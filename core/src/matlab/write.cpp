@@ -126,18 +126,7 @@ void write_mat(const session::Session& s, const std::filesystem::path& file,
     b.set(st.get(), "device_serial", make_string(s.device.serial));
     b.set(st.get(), "device_firmware", make_string(s.device.firmware));
     b.set(st.get(), "metadata_json", make_string(s.metadata.dump()));
-    const auto& r = s.report;
-    const nlohmann::json rep = {{"loader", r.loader},
-                                {"clock", r.clock},
-                                {"warnings", r.warnings},
-                                {"lines_total", r.lines_total},
-                                {"lines_good", r.lines_good},
-                                {"lines_bad", r.lines_bad},
-                                {"gaps", r.gaps},
-                                {"duplicates", r.duplicates},
-                                {"non_monotonic", r.non_monotonic},
-                                {"closed_cleanly", r.closed_cleanly}};
-    b.set(st.get(), "report_json", make_string(rep.dump()));
+    b.set(st.get(), "report_json", make_string(session::to_json(s.report).dump()));
 
     // Write beside the target, then rename: an existing file is never left half-written.
     const std::filesystem::path tmp = file.string() + ".tmp";

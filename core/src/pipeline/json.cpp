@@ -259,20 +259,6 @@ json to_json(const noise::SpecComparison& c) {
     return j;
 }
 
-json to_json(const session::LoadReport& r) {
-    return {{"loader", r.loader},
-            {"clock", r.clock},
-            {"lines_total", r.lines_total},
-            {"lines_good", r.lines_good},
-            {"lines_bad", r.lines_bad},
-            {"gaps", r.gaps},
-            {"missing_samples", r.missing_samples},
-            {"duplicates", r.duplicates},
-            {"non_monotonic", r.non_monotonic},
-            {"closed_cleanly", r.closed_cleanly},
-            {"warnings", r.warnings}};
-}
-
 json session_json(const session::Session& s) {
     json chans = json::array();
     for (const auto& c : s.channels)

@@ -112,20 +112,6 @@ json key_json(const CacheKey& k) {
             {"options", k.options}};
 }
 
-json report_json(const LoadReport& r) {
-    return {{"loader", r.loader},
-            {"clock", r.clock},
-            {"warnings", r.warnings},
-            {"lines_total", r.lines_total},
-            {"lines_good", r.lines_good},
-            {"lines_bad", r.lines_bad},
-            {"gaps", r.gaps},
-            {"missing_samples", r.missing_samples},
-            {"duplicates", r.duplicates},
-            {"non_monotonic", r.non_monotonic},
-            {"closed_cleanly", r.closed_cleanly}};
-}
-
 json device_json(const DeviceInfo& d) {
     return {{"model", d.model},
             {"hardware_revision", d.hardware_revision},
@@ -148,7 +134,7 @@ json header_json(const Session& s, const CacheKey& key, std::uint64_t data_start
     h["rate_hz"] = s.rate_hz;
     h["device"] = device_json(s.device);
     h["metadata"] = s.metadata;
-    h["report"] = report_json(s.report);
+    h["report"] = to_json(s.report);
     h["time"] = {{"offset", place(s.time_s.size() * sizeof(double))}, {"n", s.time_s.size()}};
     json chans = json::array();
     for (const auto& c : s.channels)

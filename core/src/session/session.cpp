@@ -2,6 +2,20 @@
 
 namespace imuwb::session {
 
+nlohmann::json to_json(const LoadReport& r) {
+    return {{"loader", r.loader},
+            {"clock", r.clock},
+            {"lines_total", r.lines_total},
+            {"lines_good", r.lines_good},
+            {"lines_bad", r.lines_bad},
+            {"gaps", r.gaps},
+            {"missing_samples", r.missing_samples},
+            {"duplicates", r.duplicates},
+            {"non_monotonic", r.non_monotonic},
+            {"closed_cleanly", r.closed_cleanly},
+            {"warnings", r.warnings}};
+}
+
 const char* to_string(Quantity q) noexcept {
     switch (q) {
         case Quantity::AngularRate:

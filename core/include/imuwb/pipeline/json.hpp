@@ -20,7 +20,7 @@ nlohmann::json to_json(const analysis::StationarySummary& s);
 nlohmann::json to_json(const analysis::AllanResult& r);
 nlohmann::json to_json(const noise::NoiseParams& p);
 nlohmann::json to_json(const noise::SpecComparison& c);
-nlohmann::json to_json(const session::LoadReport& r);
+using session::to_json;  // the LoadReport (session/session.hpp)
 // The session's description: source, samples, duration, rate, device, loader report.
 nlohmann::json session_json(const session::Session& s);
 // Everything; `with_histograms` false leaves the bin counts out.

@@ -67,6 +67,10 @@ struct LoadReport {
     std::string column_cache;
 };
 
+// The load report as JSON, one spelling of its fields for every writer of it (the CLI's "load"
+// object, the column cache's header, the .mat export's report_json); column_cache is left out.
+nlohmann::json to_json(const LoadReport& r);
+
 struct Session {
     std::string source_path;
     std::vector<double> time_s;  // seconds since the first sample, one per sample
