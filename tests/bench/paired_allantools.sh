@@ -54,7 +54,10 @@ for tau, dev in zip(taus, devs):
     print("%g %.6e %.6e %.6e" % (tau, dev, lo, hi))
 PY
 "$py" - "$runs" "$dir" "$at_dir" "$file" "$(realpath "$imuwb")" <<'PY'
-import resource, statistics, subprocess, sys, time
+import os, resource, statistics, subprocess, sys, time
+# Every imuwb run decodes the text, as a first run does: the column cache (which a file of 165 MB
+# gets) would make the later runs read the cache instead. That figure is printed at the end.
+os.environ["IMUWB_COLUMN_CACHE"] = "off"
 runs, out, at_dir, file, imuwb = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5]
 jobs = {
     "allantools": ["/usr/bin/python3", out + "/job.py", at_dir, file],
@@ -88,4 +91,16 @@ for name in jobs:
           f"(runs {', '.join(f'{t:.2f}' for t in times[name])}), peak {peaks[name]:.0f} MiB")
 ratio = statistics.median(times["imuwb"]) / statistics.median(times["allantools"])
 print(f"imuwb / allantools: 1/{1 / ratio:.1f} of allantools' time")
+# With the column cache: a first run writes it beside the file, the later ones read it.
+del os.environ["IMUWB_COLUMN_CACHE"]
+cache = file + ".imuwbcache"
+if os.path.exists(cache):
+    os.remove(cache)
+for label, n in (("imuwb, writing the column cache", 1), ("imuwb, from the column cache", runs)):
+    for _ in range(n):
+        t0 = time.monotonic()
+        subprocess.run(jobs["imuwb"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                       check=True)
+        print(f"{label}: {time.monotonic() - t0:.2f} s", flush=True)
+os.remove(cache)
 PY

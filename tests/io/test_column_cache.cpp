@@ -367,7 +367,7 @@ TEST(CachedOpenRules, NamesTheFileAsNowSpelled) {
     EXPECT_TRUE(named) << "no warning names the file";
 }
 
-TEST(CachedOpenRules, SmallFilesCsvAndTheSwitchAreNotCached) {
+TEST(CachedOpenRules, SmallFilesAndTheSwitchAreNotCachedCsvIsByItsOptions) {
     IMUWB_REQUIRE_SHARED(shared, "raw-logs/calibration_circle.txt");
     IMUWB_REQUIRE_SHARED(csv, "csv-export/stationary_data_5min_0.csv");
     const auto dir = imuwb::test::scratch_dir("cached_open");
@@ -377,9 +377,22 @@ TEST(CachedOpenRules, SmallFilesCsvAndTheSwitchAreNotCached) {
     o.rate_hz = 40.0;  // the default threshold: 128 MiB, far above these files
     EXPECT_EQ(open_session(dir / "log.txt", o).session.report.column_cache, "");
     o.column_cache_min_bytes = 0;
+    // A CSV's import options are part of the key: other options, another session.
+    const std::string csv_cache = (dir / "d.csv").string() + ".imuwbcache";
     const auto c = open_session(dir / "d.csv", o);
     ASSERT_TRUE(c.ok()) << c.message;
-    EXPECT_EQ(c.session.report.column_cache, "");
+    EXPECT_EQ(c.session.report.column_cache, "written to " + csv_cache);
+    const auto c2 = open_session(dir / "d.csv", o);
+    EXPECT_EQ(c2.session.report.column_cache, "read from " + csv_cache);
+    expect_same_session(c.session, c2.session);
+    OpenOptions no_time = o;
+    no_time.csv.time_column = "-";  // samples at the given rate instead of the file's times
+    const auto c3 = open_session(dir / "d.csv", no_time);
+    ASSERT_TRUE(c3.ok()) << c3.message;
+    EXPECT_EQ(c3.session.report.column_cache.rfind("written to " + csv_cache, 0), 0u)
+        << c3.session.report.column_cache;
+    EXPECT_NE(c3.session.report.clock, c.session.report.clock);
+    fs::remove(csv_cache);
     ::setenv("IMUWB_COLUMN_CACHE", "off", 1);
     EXPECT_EQ(open_session(dir / "log.txt", o).session.report.column_cache, "");
     ::unsetenv("IMUWB_COLUMN_CACHE");

@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "imuwb/session/column_cache.hpp"
+#include "imuwb/session/csv.hpp"
 #include "imuwb_decoders_hash.hpp"  // generated: IMUWB_DECODERS_HASH (core/CMakeLists.txt)
 
 namespace imuwb::io {
@@ -68,7 +69,23 @@ std::optional<std::string> cache_options(FileFormat f, const OpenOptions& o) {
         case FileFormat::Matlab:
             if (o.mat_layout) return std::nullopt;
             return s + ";variable=" + o.variable + rate;
-        case FileFormat::Csv:
+        case FileFormat::Csv: {
+            // Every option that changes what is loaded (the rate as open_session applies it;
+            // threads and progress do not change it).
+            const session::CsvOptions& c = o.csv;
+            const double r = o.rate_hz > 0 ? o.rate_hz : c.rate_hz;
+            char csv_rate[64];
+            std::snprintf(csv_rate, sizeof csv_rate, "%a", r);
+            const nlohmann::json j = {
+                {"delimiter", static_cast<int>(c.delimiter)},
+                {"header", c.has_header ? (*c.has_header ? 1 : 0) : -1},
+                {"time_column", c.time_column},
+                {"time_unit", session::to_string(c.time_unit)},
+                {"column_map", c.column_map},
+                {"raw", c.use_raw_column},
+                {"rate", csv_rate}};
+            return s + ";csv=" + j.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace);
+        }
         case FileFormat::Unknown:
             break;
     }

@@ -60,7 +60,7 @@ struct OpenOptions {
     // The column cache (session/column_cache.hpp): a file of this many MiB or more is decoded
     // once and its columns mapped from the cache on every later open. Off where false, or where
     // the environment says IMUWB_COLUMN_CACHE=off; IMUWB_COLUMN_CACHE_MIN_MB overrides the size.
-    // CSV files and .mat files read with a given layout are not cached (their options are many).
+    // .mat files read with a given column layout are not cached.
     bool column_cache = true;
     std::uint64_t column_cache_min_bytes = std::uint64_t{128} << 20;
     // Where set, a cache to be written is left here instead of written before open_session
