@@ -40,7 +40,10 @@ extern const std::set<std::string> kInputOptions;
     "                     accel or mag; their noise terms are then read\n"                         \
     "  --unit U           the unit of those columns (default SI: rad/s, m/s^2, T), e.g. deg/s\n"   \
     "  --range T0:T1      only the samples from T0 to T1 seconds after the first (T0: or :T1);\n"  \
-    "                     auto: the longest stationary part (disturbed windows left out)\n"
+    "                     auto: the longest stationary part (disturbed windows left out)\n"        \
+    "A file of 128 MiB or more is decoded once: its columns are kept beside it in "                \
+    "FILE.imuwbcache\n"                                                                            \
+    "and read from there next time (IMUWB_COLUMN_CACHE=off: never; docs/session-format.md).\n"
 
 struct OpenedSession {
     session::Session session;
