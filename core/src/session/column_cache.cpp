@@ -308,9 +308,7 @@ CacheRead read_column_cache(const std::filesystem::path& cache, const CacheKey* 
         s.device.hardware_revision = str(dev, "hardware_revision");
         s.device.serial = str(dev, "serial");
         s.device.firmware = str(dev, "firmware");
-        const auto meta = h.find("metadata");
-        if (meta == h.end()) throw Bad("header field 'metadata' is missing");
-        s.metadata = *meta;
+        s.metadata = field(h, "metadata", json::value_t::object);
         s.report = report_from(field(h, "report", json::value_t::object));
         const Place t = place_from(field(h, "time", json::value_t::object), sizeof(double),
                                    data_start, file_bytes, "the time column");
@@ -381,6 +379,8 @@ std::string write_column_cache(const std::filesystem::path& cache, const Session
             return cache.string() + ": channel '" + c.name + "' has " +
                    std::to_string(c.values.size()) + " samples, the time column " +
                    std::to_string(s.time_s.size());
+    if (!s.metadata.is_object())
+        return cache.string() + ": the session's metadata is not a JSON object";
     // Lay the arrays out after the header; the header holds their offsets, so repeat until the
     // header fits before the first one.
     std::vector<std::uint8_t> hb;
