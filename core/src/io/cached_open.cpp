@@ -76,14 +76,13 @@ std::optional<std::string> cache_options(FileFormat f, const OpenOptions& o) {
             const double r = o.rate_hz > 0 ? o.rate_hz : c.rate_hz;
             char csv_rate[64];
             std::snprintf(csv_rate, sizeof csv_rate, "%a", r);
-            const nlohmann::json j = {
-                {"delimiter", static_cast<int>(c.delimiter)},
-                {"header", c.has_header ? (*c.has_header ? 1 : 0) : -1},
-                {"time_column", c.time_column},
-                {"time_unit", session::to_string(c.time_unit)},
-                {"column_map", c.column_map},
-                {"raw", c.use_raw_column},
-                {"rate", csv_rate}};
+            const nlohmann::json j = {{"delimiter", static_cast<int>(c.delimiter)},
+                                      {"header", c.has_header ? (*c.has_header ? 1 : 0) : -1},
+                                      {"time_column", c.time_column},
+                                      {"time_unit", session::to_string(c.time_unit)},
+                                      {"column_map", c.column_map},
+                                      {"raw", c.use_raw_column},
+                                      {"rate", csv_rate}};
             return s + ";csv=" + j.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace);
         }
         case FileFormat::Unknown:
