@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -409,4 +411,33 @@ TEST(CachedOpenRules, SmallFilesAndTheSwitchAreNotCachedCsvIsByItsOptions) {
     EXPECT_TRUE(where.filename().string().ends_with("-log.txt.imuwbcache")) << where;
     EXPECT_EQ(e.session.report.column_cache, "written to " + where.string());
     EXPECT_TRUE(fs::exists(where));
+}
+
+// The workstation's deferred write (OpenOptions::deferred_cache_write, io::CacheWrite): the
+// open leaves the job, which writes the cache later, or stops and leaves nothing when cancelled.
+TEST(CachedOpenRules, ADeferredWriteIsLeftToTheCallerAndStopsWhenCancelled) {
+    IMUWB_REQUIRE_SHARED(shared, "ros1-bag-raw-string/imu.bag");
+    const auto dir = imuwb::test::scratch_dir("cached_open");
+    const fs::path p = dir / "imu.bag";
+    fs::copy_file(shared, p);
+    const fs::path cache = imuwb::io::column_cache_path(p);
+    OpenOptions o;
+    o.column_cache_min_bytes = 0;
+    std::optional<imuwb::io::CacheWrite> job;
+    o.deferred_cache_write = &job;
+    const auto a = open_session(p, o);
+    ASSERT_TRUE(a.ok()) << a.message;
+    ASSERT_TRUE(job);
+    EXPECT_EQ(a.session.report.column_cache, "to be written to " + cache.string());
+    EXPECT_FALSE(fs::exists(cache));  // nothing written yet
+    const std::atomic<bool> cancelled{true};
+    const std::string stopped = job->run(a.session, &cancelled);
+    EXPECT_NE(stopped.find("cancelled"), std::string::npos) << stopped;
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+    EXPECT_EQ(job->run(a.session), "written to " + cache.string());
+    job.reset();
+    const auto b = open_session(p, o);
+    EXPECT_EQ(b.session.report.column_cache, "read from " + cache.string());
+    EXPECT_FALSE(job);  // a cache that was read leaves nothing to write
+    expect_same_session(a.session, b.session);
 }
