@@ -427,18 +427,20 @@ std::string write_column_cache(const std::filesystem::path& cache, const Session
     if (!write_at(f.fd, s.time_s.data(), s.time_s.size() * sizeof(double), at))
         return fail("write");
     at = align_up(at + s.time_s.size() * sizeof(double));
-    auto cancelled = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
+    auto cancelled = [&] {
+        if (!cancel || !cancel->load(std::memory_order_relaxed)) return false;
+        ::unlink(tmp.c_str());
+        return true;
+    };
     for (const auto& c : s.channels) {
-        if (cancelled()) {
-            ::unlink(tmp.c_str());
-            return tmp.string() + ": cancelled";
-        }
+        if (cancelled()) return tmp.string() + ": cancelled";
         const void* p = c.values.is_f32() ? static_cast<const void*>(c.values.f32().data())
                                           : static_cast<const void*>(c.values.f64().data());
         if (!write_at(f.fd, p, c.values.bytes(), at)) return fail("write");
         c.values.drop_resident();  // a spilled column's pages were read only to be written
         at = align_up(at + c.values.bytes());
     }
+    if (cancelled()) return tmp.string() + ": cancelled";  // before the (long) sync too
     if (::ftruncate(f.fd, static_cast<off_t>(end)) != 0) return fail("ftruncate");
     // On disk before it replaces anything: a crash must leave the old cache or the whole new one,
     // never a renamed file whose samples were not yet written.
