@@ -60,8 +60,7 @@ void HistogramPlot::resizeEvent(QResizeEvent* event) {
 }
 
 void HistogramPlot::layoutTitle() {
-    chart()->setTitle(
-        reflow_title(title_parts_, chart()->titleFont(), std::max(60.0, width() - 24.0)));
+    chart()->setTitle(reflow_title(title_parts_, chart()->titleFont(), title_room(*chart())));
 }
 
 void HistogramPlot::fitAxisTitle(const QRectF& area) {

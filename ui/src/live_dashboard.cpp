@@ -214,8 +214,7 @@ void LiveDashboard::layoutTitle(Group g) {
     QString title = group_title(g);
     if (!parts.isEmpty()) {
         parts.front() = title + QStringLiteral(": ") + parts.front();
-        title = reflow_title(parts, gp.view->chart()->titleFont(),
-                             std::max(60.0, gp.view->width() - 16.0));
+        title = reflow_title(parts, gp.view->chart()->titleFont(), title_room(*gp.view->chart()));
     }
     if (gp.view->chart()->title() != title) gp.view->chart()->setTitle(title);
 }

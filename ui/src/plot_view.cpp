@@ -10,6 +10,7 @@
 #include <QAbstractAxis>
 #include <QChart>
 #include <QFileInfo>
+#include <QGraphicsLayout>
 #include <QImage>
 #include <QKeyEvent>
 #include <QLegend>
@@ -278,6 +279,14 @@ QString reflow_title(const QStringList& parts, const QFont& font, double room, i
     }
     if (lines_out) *lines_out = static_cast<int>(lines.size());
     return lines.join(QStringLiteral("<br>"));
+}
+
+double title_room(const QChart& chart) {
+    qreal l = 0, t = 0, r = 0, b = 0;
+    if (const QGraphicsLayout* layout = chart.layout()) layout->getContentsMargins(&l, &t, &r, &b);
+    const QMargins m = chart.margins();
+    // A few pixels besides: the title's own rounding of its text width.
+    return std::max(60.0, chart.size().width() - l - r - m.left() - m.right() - 6.0);
 }
 
 void apply_ticks(QValueAxis* axis, double lo, double hi, int target) {

@@ -80,6 +80,9 @@ class PlotView : public QChartView {
 // gets the count. Nothing is cut short (the histograms' and the narrow live plots' titles).
 QString reflow_title(const QStringList& parts, const QFont& font, double room,
                      int* lines = nullptr);
+// The width a chart's title has before Qt Charts elides it: the chart's width less its margins
+// and its layout's (the view's width less a guess was too generous by a few digits).
+double title_room(const QChart& chart);
 
 // Exports of a plot as shown. Each returns an empty string on success, else a message naming the
 // file. PNG: `size` pixels (the view is rendered scaled to it).
