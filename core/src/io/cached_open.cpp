@@ -12,6 +12,8 @@
 #include <string>
 #include <system_error>
 
+#include "imuwb/common/env.hpp"
+#include "imuwb/common/fnv1a.hpp"
 #include "imuwb/session/column_cache.hpp"
 #include "imuwb/session/csv.hpp"
 #include "imuwb_decoders_hash.hpp"  // generated: IMUWB_DECODERS_HASH (core/CMakeLists.txt)
@@ -23,33 +25,14 @@ using session::LoadResult;
 
 namespace {
 
-std::uint64_t fnv1a(std::string_view s) noexcept {
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    for (const char c : s) {
-        h ^= static_cast<unsigned char>(c);
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
-
-const char* env(const char* name) {
-    const char* v = std::getenv(name);
-    return v && *v ? v : nullptr;
-}
-
 bool disabled_by_env() {
-    const char* v = env("IMUWB_COLUMN_CACHE");
+    const char* v = env_value("IMUWB_COLUMN_CACHE");
     return v &&
            (std::strcmp(v, "off") == 0 || std::strcmp(v, "0") == 0 || std::strcmp(v, "no") == 0);
 }
 
 std::uint64_t min_bytes(const OpenOptions& o) {
-    if (const char* v = env("IMUWB_COLUMN_CACHE_MIN_MB")) {
-        char* end = nullptr;
-        const unsigned long long mb = std::strtoull(v, &end, 10);
-        if (end && *end == '\0') return static_cast<std::uint64_t>(mb) << 20;
-    }
-    return o.column_cache_min_bytes;
+    return env_mib("IMUWB_COLUMN_CACHE_MIN_MB").value_or(o.column_cache_min_bytes);
 }
 
 // What a load of format `f` depends on besides the file's bytes; nullopt: not cached.
@@ -126,14 +109,14 @@ std::string CacheWrite::run(const session::Session& s, const std::atomic<bool>* 
 }
 
 fs::path column_cache_path(const fs::path& source) {
-    if (const char* forced = env("IMUWB_COLUMN_CACHE_DIR")) return named_in(forced, source);
+    if (const char* forced = env_value("IMUWB_COLUMN_CACHE_DIR")) return named_in(forced, source);
     const fs::path dir = source.has_parent_path() ? source.parent_path() : fs::path(".");
     if (::access(dir.c_str(), W_OK) == 0)
         return source.parent_path() / (source.filename().string() + ".imuwbcache");
     fs::path base;
-    if (const char* xdg = env("XDG_CACHE_HOME"))
+    if (const char* xdg = env_value("XDG_CACHE_HOME"))
         base = xdg;
-    else if (const char* home = env("HOME"))
+    else if (const char* home = env_value("HOME"))
         base = fs::path(home) / ".cache";
     else
         base = fs::temp_directory_path();

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "imuwb/common/fnv1a.hpp"
 #include "imuwb/common/huge_pages.hpp"
 
 namespace imuwb::session {
@@ -41,14 +42,6 @@ struct Fd {
 
 std::string errno_text() {
     return std::strerror(errno);
-}
-
-std::uint64_t fnv1a(std::uint64_t h, const unsigned char* p, std::size_t n) noexcept {
-    for (std::size_t i = 0; i < n; ++i) {
-        h ^= p[i];
-        h *= 0x100000001b3ull;
-    }
-    return h;
 }
 
 // Up to `n` bytes at `off` (fewer only at the end of the file); -1 on a read error.
@@ -248,7 +241,7 @@ std::optional<CacheKey> cache_key_of(const std::filesystem::path& source, std::s
     k.mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
     k.inode = static_cast<std::uint64_t>(st.st_ino);
     std::vector<unsigned char> buf(kEnds);
-    std::uint64_t h = 0xcbf29ce484222325ull;
+    std::uint64_t h = kFnv1aBasis;
     const long a = read_at(f.fd, buf.data(), kEnds, 0);
     if (a < 0) return fail(errno_text());
     h = fnv1a(h, buf.data(), static_cast<std::size_t>(a));

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "imuwb/common/env.hpp"
 #include "imuwb/protocol/registers.hpp"
 #include "imuwb/session/builder.hpp"
 #include "imuwb/session/decode.hpp"
@@ -168,16 +169,11 @@ constexpr std::uint64_t kPartBytes = std::uint64_t{8} << 20;
 // Columns beyond this many bytes are spilled to files and mapped (SessionBuilder::spill_above):
 // 1 GiB, or IMUWB_SPILL_MB; in IMUWB_SPILL_DIR, else /var/tmp (on disk where /tmp may be RAM).
 std::size_t spill_threshold() {
-    if (const char* e = std::getenv("IMUWB_SPILL_MB"); e && *e) {
-        char* end = nullptr;
-        const unsigned long long mb = std::strtoull(e, &end, 10);
-        if (end && *end == '\0') return static_cast<std::size_t>(mb) << 20;
-    }
-    return std::size_t{1} << 30;
+    return static_cast<std::size_t>(env_mib("IMUWB_SPILL_MB").value_or(std::uint64_t{1} << 30));
 }
 
 std::filesystem::path spill_dir() {
-    if (const char* e = std::getenv("IMUWB_SPILL_DIR"); e && *e) return e;
+    if (const char* e = env_value("IMUWB_SPILL_DIR")) return e;
     std::error_code ec;
     if (std::filesystem::is_directory("/var/tmp", ec)) return "/var/tmp";
     return std::filesystem::temp_directory_path(ec);
